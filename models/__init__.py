@@ -1,0 +1,1 @@
+"""Physical parts of the model: span, supports, damping, trains of axles, motion, presets (data)."""

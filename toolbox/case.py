@@ -1,0 +1,123 @@
+"""A Case: one fully resolved and validated configuration, the input of every run."""
+from __future__ import annotations
+
+import copy
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from bridgetrain import config as cfg
+from bridgetrain.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class Case:
+    """A validated configuration (every key resolved to SI values) plus typed views of it.
+
+    Build with ``Case.default()``, ``Case.from_toml(path)``, ``Case.from_dict(raw)`` or
+    ``case.with_changes({"motion.speed": "90 km/h"})``; invalid input raises ``ConfigError``.
+    """
+
+    config: dict
+
+    # --- constructors ----------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, raw: dict | None = None) -> "Case":
+        return cls(cfg.resolve(raw or {}))
+
+    @classmethod
+    def default(cls) -> "Case":
+        """The built-in default case: 10 loaded 12-132 gondolas at 80 km/h on the 33.6 m span."""
+        return cls.from_dict({})
+
+    @classmethod
+    def from_toml(cls, path: str | Path | None = None, overrides: list[str] | dict | None = None) -> "Case":
+        """Read a TOML file (None = the default case) and apply ``section.key=value`` overrides."""
+        raw = cfg.read_toml(path) if path is not None else {}
+        return cls.from_dict(cfg.merge(raw, _overrides_to_dict(overrides)))
+
+    @classmethod
+    def from_toml_text(cls, text: str) -> "Case":
+        return cls.from_dict(cfg.parse_toml_text(text))
+
+    def with_changes(self, changes: dict) -> "Case":
+        """A new case with ``{"section.key": value}`` changes, re-validated.
+
+        Changing a bridge preset or the train generator keys re-derives what depends on them.
+        """
+        raw = copy.deepcopy(self.config)
+        ch = _overrides_to_dict(changes)
+        if "preset" in ch.get("bridge", {}):  # a new preset replaces the preset-filled keys
+            raw["bridge"] = {}
+        if set(ch.get("train", {})) & {"kind", "name", "wagon", "wagons"} and not \
+                set(ch.get("train", {})) & {"axle_positions", "axle_loads"}:
+            raw["train"].pop("axle_positions", None)
+            raw["train"].pop("axle_loads", None)
+            if "name" not in ch.get("train", {}):
+                raw["train"]["name"] = ""
+        return Case.from_dict(cfg.merge(raw, ch))
+
+    # --- views -------------------------------------------------------------------------
+    @property
+    def toml(self) -> str:
+        """The resolved configuration as TOML text (reruns exactly)."""
+        return cfg.to_toml(self.config)
+
+    @property
+    def config_hash(self) -> str:
+        """Short SHA-256 of the resolved configuration text."""
+        return hashlib.sha256(self.toml.encode()).hexdigest()[:12]
+
+    @property
+    def span(self):
+        from bridgetrain.models.span import SpanParameters
+        return SpanParameters.from_config(self.config["bridge"])
+
+    @property
+    def motion(self):
+        from bridgetrain.models.motion import SpeedProfile
+        m = self.config["motion"]
+        return SpeedProfile(m["speed"], m["acceleration"], m["start_position"])
+
+    @property
+    def axle_positions(self) -> np.ndarray:
+        return np.asarray(self.config["train"]["axle_positions"], dtype=float)
+
+    @property
+    def axle_loads(self) -> np.ndarray:
+        return np.asarray(self.config["train"]["axle_loads"], dtype=float)
+
+    @property
+    def speed(self) -> float:
+        """Initial speed [m s-1]."""
+        return self.config["motion"]["speed"]
+
+    def end_time(self) -> float:
+        """Simulated time [s]: solver.end_time, or until the last axle has left plus after_time."""
+        s = self.config["solver"]
+        if s["end_time"] > 0:
+            return s["end_time"]
+        t_exit = self.motion.time_to_reach(self.span.length + self.axle_positions[-1])
+        if not np.isfinite(t_exit):  # the train stops on or before the span
+            t_exit = self.motion.stop_time
+        return float(t_exit + s["after_time"])
+
+
+def _overrides_to_dict(overrides) -> dict:
+    """``{"section.key": value}`` or ``["section.key=value", ...]`` -> ``{section: {key: value}}``."""
+    if not overrides:
+        return {}
+    if isinstance(overrides, dict):
+        triples = []
+        for dotted, value in overrides.items():
+            if "." not in dotted:
+                raise ConfigError(dotted, value, "a 'section.key' name")
+            triples.append((*dotted.split(".", 1), value))
+    else:
+        triples = [cfg.parse_override(text) for text in overrides]
+    out: dict[str, dict] = {}
+    for section, key, value in triples:
+        out.setdefault(section, {})[key] = value
+    return out

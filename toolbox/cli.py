@@ -1,0 +1,159 @@
+"""Command line: ``bridgetrain run | modes | sweep | info``.
+
+Exit codes: 0 success, 1 a run failed (recorded in the file), 2 bad input (nothing written).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+from bridgetrain.errors import ConfigError
+
+log = logging.getLogger("bridgetrain")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="bridgetrain", description="Railway bridge span and train crossing simulations (Exudyn).")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    def common(sp, output=True):
+        sp.add_argument("config", nargs="?", help="TOML configuration (default: the built-in default case)")
+        sp.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                        help="override a configuration key, e.g. --set motion.speed='\"90 km/h\"'")
+        if output:
+            sp.add_argument("-o", "--output", help="results file (.h5)")
+            sp.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+
+    common(sub.add_parser("run", help="simulate one crossing and write an HDF5 results file"))
+    sp = sub.add_parser("modes", help="natural frequencies and mode labels of the span")
+    common(sp, output=False)
+    sp.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    sp.add_argument("--count", type=int, default=10, help="number of modes (default 10)")
+    sp = sub.add_parser("sweep", help="speed sweep in a process pool, one HDF5 file with every run")
+    common(sp)
+    sp.add_argument("--speeds", required=True, metavar="START:STOP:STEP", help="speeds in km/h, STOP included")
+    sp.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    sp = sub.add_parser("info", help="describe a results file")
+    sp.add_argument("file")
+    sub.add_parser("keys", help="list every configuration key with unit, range and meaning")
+    return p
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if not getattr(args, "quiet", False) else logging.WARNING,
+                        format="%(message)s")
+    try:
+        return {"run": _cmd_run, "modes": _cmd_modes, "sweep": _cmd_sweep, "info": _cmd_info,
+                "keys": _cmd_keys}[args.command](args)
+    except ConfigError as exc:
+        print(f"bridgetrain: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _case(args):
+    from bridgetrain.case import Case
+    return Case.from_toml(args.config, args.set)
+
+
+def _output(args, default_stem: str):
+    from bridgetrain.hdf5io import check_writable
+    stem = Path(args.config).stem if args.config else default_stem
+    return check_writable(args.output or f"{stem}.h5")
+
+
+def _cmd_run(args) -> int:
+    from bridgetrain.hdf5io import write_results
+    from bridgetrain.simulation import run
+
+    case = _case(args)
+    out = _output(args, "bridgetrain-default")
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+        end = case.end_time()
+        bar = tqdm(total=round(end, 3), unit="s sim", desc="run", bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
+
+    def progress(t, state={"last": 0.0}):
+        if t - state["last"] >= 0.05 or t >= end - 1e-9:
+            bar.update(round(t - state["last"], 6))
+            state["last"] = t
+
+    result = run(case, name="run", progress=progress if bar else None)
+    if bar:
+        bar.close()
+    write_results(out, [result], case.toml)
+    if result.ok:
+        s = result.summary
+        log.info("%s: max deflection %.3f mm, max acceleration %.3f m/s2, wall time %.1f s -> %s",
+                 result.name, s["max_deflection"] * 1e3, s["max_acceleration"], result.wall_time, out)
+        return 0
+    print(f"bridgetrain: run failed: {result.message} (recorded in {out})", file=sys.stderr)
+    return 1
+
+
+def _cmd_modes(args) -> int:
+    from bridgetrain.modes import compute_modes
+
+    if args.count < 1:
+        raise ConfigError("--count", args.count, "an integer >= 1")
+    case = _case(args)
+    modes = compute_modes(case, args.count)
+    if args.json:
+        print(json.dumps([{"frequency": m["frequency"], "label": m["label"], "shares": m["shares"]} for m in modes], indent=2))
+    else:
+        print(f"{'mode':>4}  {'f [Hz]':>10}  label")
+        for k, m in enumerate(modes, 1):
+            print(f"{k:>4}  {m['frequency']:>10.4f}  {m['label']}")
+    return 0
+
+
+def _cmd_sweep(args) -> int:
+    from bridgetrain.sweep import parse_speeds_kmh, sweep
+
+    case = _case(args)
+    speeds = parse_speeds_kmh(args.speeds)
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError("--workers", args.workers, "an integer >= 1")
+    out = _output(args, "bridgetrain-sweep")
+    results = sweep(case, speeds, out, workers=args.workers, progress=not args.quiet)
+    failed = [r for r in results if not r.ok]
+    for r in results:
+        if r.ok:
+            log.info("%8.1f km/h  max deflection %8.3f mm  max acceleration %7.3f m/s2",
+                     r.speed * 3.6, r.summary["max_deflection"] * 1e3, r.summary["max_acceleration"])
+        else:
+            log.warning("%8.1f km/h  FAILED: %s", r.speed * 3.6, r.message)
+    log.info("%d runs -> %s", len(results), out)
+    return 1 if failed else 0
+
+
+def _cmd_info(args) -> int:
+    from bridgetrain.hdf5io import open_results
+
+    with open_results(args.file) as f:
+        a = f.attrs
+        print(f"{args.file}: {a['format']} v{a['format_version']}, bridgetrain {a['bridgetrain_version']}, "
+              f"exudyn {a['exudyn_version']}, created {a['created']}, complete={bool(a.get('complete', True))}")
+        s = f["summary"] if "summary" in f else None
+        if s is None:
+            print("no summary (file not finished)")
+            return 0
+        print(f"{'run':<14} {'status':<7} {'v [km/h]':>9} {'max defl [mm]':>14} {'max acc [m/s2]':>15}")
+        for k in range(s["run"].shape[0]):
+            print(f"{s['run'][k].decode():<14} {s['status'][k].decode():<7} {s['speed'][k] * 3.6:>9.1f} "
+                  f"{s['max_deflection'][k] * 1e3:>14.3f} {s['max_acceleration'][k]:>15.3f}")
+    return 0
+
+
+def _cmd_keys(args) -> int:
+    from bridgetrain.config import describe_keys
+    print(describe_keys())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,289 @@
+"""Configuration: schema, TOML reading, preset merging, validation and the resolved TOML text.
+
+A configuration has the sections ``[bridge]``, ``[train]``, ``[motion]`` and ``[solver]``. Every key
+has a default, so an empty configuration is the built-in default case (the 33.6 m steel-composite
+span crossed by ten loaded 12-132 gondolas at 80 km/h). A section's ``preset`` (bridge) or
+``wagon``/``name`` (train) fills values from data files; explicit keys override them.
+
+Validation happens here, before anything is assembled: every error names the key, the value and
+what is allowed (``ConfigError``), and an unknown key gets the closest valid one suggested.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .errors import ConfigError, closest
+from .units import parse_speed
+
+
+@dataclass(frozen=True)
+class Key:
+    """One configuration key: type, default, unit, allowed range and a one-line meaning."""
+
+    name: str
+    kind: str  # "float", "int", "str", "bool", "floats", "speed", "choice"
+    default: Any
+    unit: str = ""
+    doc: str = ""
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False  # True: value must be > low (not >=)
+    choices: tuple = ()
+
+    def allowed(self) -> str:
+        if self.kind == "choice":
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.kind == "str":
+            return "a string"
+        if self.kind == "bool":
+            return "true or false"
+        lo = "" if self.low is None else (f"> {self.low:g}" if self.low_open else f">= {self.low:g}")
+        hi = "" if self.high is None else f"<= {self.high:g}"
+        rng = " and ".join(p for p in (lo, hi) if p)
+        what = {"int": "an integer", "float": "a number", "floats": "a list of numbers",
+                "speed": "a speed (number in m/s or a string like '80 km/h')"}[self.kind]
+        unit = f" [{self.unit}]" if self.unit else ""
+        return f"{what}{unit}" + (f", {rng}" if rng else "")
+
+
+def _k(*args, **kw) -> Key:
+    return Key(*args, **kw)
+
+
+# Defaults of the bridge section come from the preset; the values here are those of the default
+# preset and are overwritten by whichever preset is chosen.
+SCHEMA: dict[str, dict[str, Key]] = {
+    "bridge": {k.name: k for k in [
+        _k("preset", "str", "steel-composite-33.6", doc="span parameter set (models/data/spans)"),
+        _k("length", "float", 33.6, "m", "span length between bearings", 0.0, 300.0, True),
+        _k("segments", "int", 21, "-", "number of rigid segments (ends are half segments)", 2, 400),
+        _k("mass_per_length", "float", 10.0e3, "kg m-1", "mass per unit length", 0.0, 1e6, True),
+        _k("torsional_inertia", "float", 2.5e4, "kg m", "mass moment of inertia about x per unit length [kg m2/m]", 0.0, 1e8, True),
+        _k("EI_vertical", "float", 8.26e10, "N m2", "bending stiffness, vertical plane", 0.0, 1e14, True),
+        _k("EI_lateral", "float", 3.3e11, "N m2", "bending stiffness, horizontal plane", 0.0, 1e15, True),
+        _k("GJ", "float", 2.0e10, "N m2", "torsional stiffness", 0.0, 1e14, True),
+        _k("EA", "float", 1.3e11, "N", "axial stiffness", 0.0, 1e14, True),
+        _k("GA_shear", "float", 0.0, "N", "shear stiffness kappa*G*A, 0 = rigid in shear (Euler-Bernoulli)", 0.0, 1e14),
+        _k("damping_ratio", "float", 0.005, "-", "damping ratio of the first vertical bending mode", 0.0, 0.2),
+        _k("damping_upper_frequency", "float", 0.0, "Hz", "second Rayleigh anchor frequency, 0 = max(30 Hz, 9 n0)", 0.0, 1e4),
+        _k("bearing_spacing", "float", 2.0, "m", "lateral distance between the left and right bearings", 0.0, 30.0, True),
+        _k("bearing_height", "float", 0.0, "m", "distance of the bearing plane below the span axis", 0.0, 10.0),
+        _k("bearing_stiffness_vertical", "float", 0.0, "N m-1", "vertical stiffness of each bearing, 0 = rigid", 0.0, 1e14),
+        _k("bearing_stiffness_lateral", "float", 0.0, "N m-1", "lateral stiffness of the guides, 0 = rigid", 0.0, 1e14),
+        _k("bearing_stiffness_longitudinal", "float", 0.0, "N m-1", "longitudinal stiffness of the fixed bearing, 0 = rigid", 0.0, 1e14),
+        _k("track_eccentricity", "float", 0.0, "m", "lateral offset of the track centre line from the span axis (y)", -10.0, 10.0),
+    ]},
+    "train": {k.name: k for k in [
+        _k("kind", "choice", "moving-forces", doc="train idealisation", choices=("moving-forces", "hslm")),
+        _k("name", "str", "", doc="label; for kind='hslm' the HSLM train A1..A10"),
+        _k("axle_positions", "floats", None, "m", "axle positions behind the first axle (first = 0, ascending)", 0.0, 1e5),
+        _k("axle_loads", "floats", None, "N", "axle loads (one per axle)", 0.0, 2e6, True),
+        _k("wagon", "str", "12-132-loaded", doc="wagon parameter set used when no axle_positions are given"),
+        _k("wagons", "int", 10, "-", "number of wagons", 1, 500),
+    ]},
+    "motion": {k.name: k for k in [
+        _k("speed", "speed", 80 / 3.6, "m s-1", "initial speed of the train", 0.0, 150.0, True),
+        _k("acceleration", "float", 0.0, "m s-2", "constant acceleration, negative = braking", -5.0, 5.0),
+        _k("start_position", "float", 0.0, "m", "x of the first axle at t = 0 (0 = entering the span)", -1e4, 0.0),
+    ]},
+    "solver": {k.name: k for k in [
+        _k("time_step", "float", 1.0e-3, "s", "integration time step", 1.0e-6, 1.0e-2),
+        _k("end_time", "float", 0.0, "s", "simulated time, 0 = until the last axle has left plus after_time", 0.0, 3600.0),
+        _k("after_time", "float", 0.5, "s", "free vibration after the last axle has left", 0.0, 600.0),
+        _k("spectral_radius", "float", 0.9, "-", "generalized-alpha spectral radius at infinite frequency", 0.0, 1.0),
+        _k("output_step", "float", 0.0, "s", "sampling interval of the outputs, 0 = every time step", 0.0, 10.0),
+        _k("gravity", "float", 9.81, "m s-2", "gravitational acceleration (dead load)", 0.0, 100.0),
+    ]},
+}
+
+
+def _convert(section: str, key: Key, value):
+    """Convert one raw value to its kind and check its range; raise ConfigError if it is bad."""
+    name = f"{section}.{key.name}"
+    bad = lambda: ConfigError(name, value, key.allowed())  # noqa: E731
+    if key.kind == "str" or key.kind == "choice":
+        if not isinstance(value, str):
+            raise bad()
+        if key.kind == "choice" and value not in key.choices:
+            raise ConfigError(name, value, key.allowed(), closest(value, key.choices))
+        return value
+    if key.kind == "bool":
+        if not isinstance(value, bool):
+            raise bad()
+        return value
+    if key.kind == "speed":
+        try:
+            value_si = parse_speed(value)
+        except ValueError:
+            raise bad() from None
+        _check_range(name, key, value_si, value)
+        return value_si
+    if key.kind == "int":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad()
+        _check_range(name, key, value, value)
+        return value
+    if key.kind == "float":
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise bad()
+        _check_range(name, key, float(value), value)
+        return float(value)
+    if key.kind == "floats":
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)) or not value:
+            raise bad()
+        out = []
+        for v in value:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise bad()
+            _check_range(name, key, float(v), value)
+            out.append(float(v))
+        return out
+    raise AssertionError(key.kind)
+
+
+def _check_range(name: str, key: Key, v: float, raw) -> None:
+    if key.low is not None and (v < key.low or (key.low_open and v <= key.low)):
+        raise ConfigError(name, raw, key.allowed())
+    if key.high is not None and v > key.high:
+        raise ConfigError(name, raw, key.allowed())
+
+
+def read_toml(path: str | Path) -> dict:
+    """Read a TOML configuration file; an unreadable or malformed file is a ConfigError."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError("config", str(p), "a readable TOML file", exc.strerror or str(exc)) from None
+    return parse_toml_text(text, str(p))
+
+
+def parse_toml_text(text: str, origin: str = "<text>") -> dict:
+    """Parse TOML text; malformed text is a ConfigError naming the origin."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError("config", origin, "valid TOML", str(exc)) from None
+
+
+def check_known_keys(raw: dict) -> None:
+    """Reject unknown sections and keys, suggesting the closest valid name."""
+    if not isinstance(raw, dict):
+        raise ConfigError("config", raw, "a table of sections")
+    for section, table in raw.items():
+        if section not in SCHEMA:
+            raise ConfigError(section, "[section]", "unknown section", closest(section, SCHEMA))
+        if not isinstance(table, dict):
+            raise ConfigError(section, table, "a table [section] of keys")
+        for key in table:
+            if key not in SCHEMA[section]:
+                raise ConfigError(f"{section}.{key}", table[key], "unknown key",
+                                  closest(key, SCHEMA[section]))
+
+
+def parse_override(text: str) -> tuple[str, str, Any]:
+    """Parse ``section.key=value`` from the command line; the value is read as TOML, else as a string."""
+    if "=" not in text or "." not in text.split("=", 1)[0]:
+        raise ConfigError("--set", text, "section.key=value, e.g. motion.speed=\"90 km/h\"")
+    lhs, rhs = text.split("=", 1)
+    section, key = lhs.strip().split(".", 1)
+    try:
+        value = tomllib.loads(f"v = {rhs.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = rhs.strip()
+    return section, key, value
+
+
+def merge(base: dict, overrides: dict) -> dict:
+    """Return ``base`` with the sections/keys of ``overrides`` replacing its own (deep copy)."""
+    out = copy.deepcopy(base)
+    for section, table in overrides.items():
+        out.setdefault(section, {})
+        out[section].update(copy.deepcopy(table))
+    return out
+
+
+def resolve(raw: dict) -> dict:
+    """Validate a raw configuration and return the fully resolved one (every key, SI values).
+
+    Order: unknown keys are rejected; the bridge preset and the train generator fill the keys the
+    user left out; every value is converted and range-checked; cross-key checks run last.
+    """
+    from bridgetrain.models import presets, trains  # late import: models depend on nothing here
+
+    check_known_keys(raw)
+    raw = copy.deepcopy(raw)
+    resolved: dict[str, dict] = {}
+    for section, keys in SCHEMA.items():
+        table = raw.get(section, {})
+        if section == "bridge":
+            preset_name = table.get("preset", keys["preset"].default)
+            if not isinstance(preset_name, str):
+                raise ConfigError("bridge.preset", preset_name, "a preset name",
+                                  "valid: " + ", ".join(presets.span_names()))
+            base = presets.span_preset(preset_name)  # raises ConfigError with suggestions
+            table = {**base, **table}
+        out = {}
+        for name, key in keys.items():
+            value = table.get(name, key.default)
+            out[name] = _convert(section, key, value) if value is not None else None
+        resolved[section] = out
+    trains.resolve_axles(resolved["train"])  # fills axle_positions/axle_loads, checks consistency
+    _cross_checks(resolved)
+    return resolved
+
+
+def _cross_checks(cfg: dict) -> None:
+    b, s = cfg["bridge"], cfg["solver"]
+    n0 = math.pi / (2 * b["length"] ** 2) * math.sqrt(b["EI_vertical"] / b["mass_per_length"])
+    h_max = 1.0 / (100.0 * n0)
+    if s["time_step"] > h_max:
+        raise ConfigError("solver.time_step", s["time_step"],
+                          f"at most {h_max:.3g} s = 1/(100 n0) to resolve the first vertical mode "
+                          f"(n0 = {n0:.3g} Hz)")
+    if s["output_step"] and s["output_step"] < s["time_step"]:
+        raise ConfigError("solver.output_step", s["output_step"],
+                          f"0 (every step) or >= solver.time_step = {s['time_step']:g} s")
+
+
+def to_toml(cfg: dict) -> str:
+    """Write a resolved configuration as TOML text (exact floats, so a rerun is identical)."""
+    lines = ["# bridgetrain resolved configuration (SI units)"]
+    for section, table in cfg.items():
+        lines.append(f"\n[{section}]")
+        for key, value in table.items():
+            if value is None:
+                continue
+            lines.append(f"{key} = {_toml_value(value)}")
+    return "\n".join(lines) + "\n"
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(type(v))
+
+
+def describe_keys() -> str:
+    """A table of all configuration keys with unit, default and allowed values (for --help)."""
+    rows = []
+    for section, keys in SCHEMA.items():
+        for key in keys.values():
+            rows.append(f"{section}.{key.name:<32} {key.allowed():<60} {key.doc}")
+    return "\n".join(rows)

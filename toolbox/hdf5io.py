@@ -1,0 +1,145 @@
+"""HDF5 results files (h5py): the documented, stable layout of the README.
+
+    /                 attrs format="bridgetrain-results", format_version, bridgetrain_version,
+                      exudyn_version, created (ISO 8601), complete (bool)
+    /config           the resolved configuration (TOML text) of the file's case
+    /runs/<name>/     one group per run; attrs status, message, wall_time [s], time_reached [s],
+                      speed [m s-1]; a "config" string dataset; time (dimension scale) and outputs
+    /summary/         run, status, speed, max_deflection, max_acceleration (one entry per run)
+
+Every dataset has a ``units`` attribute. Files are written to ``<path>.partial`` and renamed
+when complete, so a reader never sees a half-written file under the final name; finished runs
+are flushed to the partial file as they arrive.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import os
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from bridgetrain._version import __version__
+from bridgetrain.errors import ConfigError
+
+FORMAT = "bridgetrain-results"
+FORMAT_VERSION = 1
+SUMMARY_UNITS = {"speed": "m s-1", "max_deflection": "m", "max_acceleration": "m s-2"}
+_STR = h5py.string_dtype()
+
+
+def check_writable(path) -> Path:
+    """Raise ConfigError (before any run) if ``path`` cannot be written."""
+    p = Path(path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if p.suffix not in (".h5", ".hdf5"):
+        raise ConfigError("-o", str(p), "an HDF5 file name ending in .h5 or .hdf5")
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        raise ConfigError("-o", str(p), "a path in an existing, writable folder")
+    if p.is_dir():
+        raise ConfigError("-o", str(p), "a file name, not a folder")
+    return p
+
+
+class ResultsWriter:
+    """Write runs one by one into a results file; finish() renames it to its final name.
+
+    Use as a context manager: on an exception the runs written so far are kept, the summary is
+    written, the file is marked ``complete = False`` and still renamed, so nothing finished is lost.
+    """
+
+    def __init__(self, path, config_text: str, study: dict | None = None):
+        from bridgetrain.exudyn_adapter import VERSION as exudyn_version
+
+        self.path = Path(path)
+        self.partial = self.path.with_name(self.path.name + ".partial")
+        self.file = h5py.File(self.partial, "w")
+        a = self.file.attrs
+        a["format"], a["format_version"] = FORMAT, FORMAT_VERSION
+        a["bridgetrain_version"], a["exudyn_version"] = __version__, exudyn_version
+        a["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+        a["complete"] = False
+        for k, v in (study or {}).items():
+            a[k] = v
+        self.file.create_dataset("config", data=config_text, dtype=_STR)
+        self.file.create_group("runs")
+        self.rows: list[dict] = []
+
+    def add(self, result) -> None:
+        """Write one run (a Result) and flush it to disk."""
+        g = self.file["runs"].create_group(result.name)
+        g.attrs.update(status=result.status, message=result.message, wall_time=result.wall_time,
+                       time_reached=result.time_reached, speed=result.speed)
+        g.create_dataset("config", data=result.config_toml, dtype=_STR)
+        time = None
+        if "time" in result.datasets:
+            time = _write(g, "time", result.datasets["time"])
+            time.make_scale("time")
+        for path, series in result.datasets.items():
+            if path == "time":
+                continue
+            ds = _write(g, path, series)
+            if series.time_axis and time is not None:
+                ds.dims[0].attach_scale(time)
+        self.rows.append({"run": result.name, "status": result.status, "speed": result.speed,
+                          **{k: result.summary.get(k, np.nan) for k in ("max_deflection", "max_acceleration")}})
+        self.file.flush()
+
+    def finish(self, complete: bool = True) -> Path:
+        """Write the summary, close, and move the file to its final name."""
+        s = self.file.create_group("summary")
+        s.create_dataset("run", data=[r["run"] for r in self.rows], dtype=_STR)
+        s.create_dataset("status", data=[r["status"] for r in self.rows], dtype=_STR)
+        for key, unit in SUMMARY_UNITS.items():
+            ds = s.create_dataset(key, data=np.array([r[key] for r in self.rows], dtype=float))
+            ds.attrs["units"] = unit
+        s["run"].attrs["units"] = ""
+        s["status"].attrs["units"] = ""
+        self.file.attrs["complete"] = complete
+        self.file.close()
+        os.replace(self.partial, self.path)
+        return self.path
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        if self.file.id.valid:
+            self.finish(complete=exc_type is None)
+        return False
+
+
+def _write(group, path: str, series):
+    ds = group.create_dataset(path, data=np.asarray(series.data))
+    ds.attrs["units"] = series.units
+    if series.description:
+        ds.attrs["description"] = series.description
+    for k, v in series.attrs.items():
+        ds.attrs[k] = v
+    return ds
+
+
+def write_results(path, results, config_text: str, study: dict | None = None) -> Path:
+    """Write a complete results file with the given runs."""
+    with ResultsWriter(path, config_text, study) as w:
+        for r in results:
+            w.add(r)
+    return Path(path)
+
+
+def open_results(path) -> h5py.File:
+    """Open a bridgetrain results file read-only; ConfigError if it is missing or not one."""
+    p = Path(path)
+    try:
+        f = h5py.File(p, "r")
+    except (OSError, FileNotFoundError) as exc:
+        raise ConfigError("file", str(p), "a readable bridgetrain HDF5 results file", str(exc).split(":")[0]) from None
+    if f.attrs.get("format") != FORMAT:
+        f.close()
+        raise ConfigError("file", str(p), f"a bridgetrain results file (attribute format = {FORMAT!r})")
+    if int(f.attrs.get("format_version", 0)) > FORMAT_VERSION:
+        version = int(f.attrs["format_version"])
+        f.close()
+        raise ConfigError("file", str(p), f"format_version <= {FORMAT_VERSION} (file has {version}; update bridgetrain)")
+    return f

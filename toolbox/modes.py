@@ -1,0 +1,42 @@
+"""Natural frequencies and mode shapes of the assembled span, with mode labels.
+
+Frequencies come from Exudyn's linearisation of the span (mass and stiffness matrices, bearing
+constraints projected out). Each mode is labelled by where its kinetic energy sits:
+vertical bending (u_z, rotation about y), lateral bending (u_y, rotation about z), torsion
+(rotation about x), axial (u_x); the label gets its order within the family.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from bridgetrain import exudyn_adapter as xa
+
+FAMILIES = {"vertical bending": (2, 4), "lateral bending": (1, 5), "torsion": (3,), "axial": (0,)}
+
+
+def compute_modes(case, count: int = 10) -> list[dict]:
+    """The ``count`` lowest modes of the span of ``case``.
+
+    Returns a list of dicts: ``frequency`` [Hz], ``label``, ``shares`` (kinetic energy fraction
+    per family), ``shape`` ((N, 6) array of u_x, u_y, u_z, r_x, r_y, r_z per segment, normalised
+    to a largest entry of 1).
+    """
+    from bridgetrain.simulation import build_span_model
+
+    model = build_span_model(case, gravity=False)
+    model.mbs.Assemble()
+    freqs, shapes = xa.linearized_modes(model.mbs)
+    geo = model.geometry
+    n = geo.x_ref.size
+    weights = np.column_stack([geo.masses] * 3 + [geo.inertias[:, k, k] for k in range(3)])  # (N, 6)
+    seen: dict[str, int] = {}
+    out = []
+    for k in range(min(count, freqs.size)):
+        q = shapes[: 6 * n, k].reshape(n, 6)
+        energy = (weights * q ** 2).sum(axis=0)
+        shares = {fam: float(energy[list(idx)].sum() / energy.sum()) for fam, idx in FAMILIES.items()}
+        fam = max(shares, key=shares.get)
+        seen[fam] = seen.get(fam, 0) + 1
+        out.append({"frequency": float(freqs[k]), "label": f"{fam} {seen[fam]}", "family": fam,
+                    "order": seen[fam], "shares": shares, "shape": q / np.abs(q).max()})
+    return out

@@ -1,0 +1,65 @@
+"""Result of one run: named time series with units, the run status and summary metrics.
+
+Plots and the HDF5 writer read a Result (or the file); nothing here runs a simulation.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Series:
+    """One output dataset: values, SI units, meaning and extra attributes (e.g. ``names``)."""
+
+    data: np.ndarray
+    units: str
+    description: str = ""
+    attrs: dict = field(default_factory=dict)
+    time_axis: bool = True  # first dimension is the time axis
+
+
+@dataclass
+class Result:
+    """A run: ``status`` "ok" or "failed" (then ``message`` and ``time_reached`` [s] say why).
+
+    ``datasets`` maps paths relative to the run group (e.g. ``"bridge/midspan/displacement"``)
+    to ``Series``; ``summary`` holds the per-run metrics of the ``/summary`` table.
+    """
+
+    name: str
+    config_toml: str
+    speed: float
+    status: str = "ok"
+    message: str = ""
+    wall_time: float = 0.0
+    time_reached: float = 0.0
+    datasets: dict = field(default_factory=dict)
+    summary: dict = field(default_factory=dict)
+
+    def __getitem__(self, path: str) -> np.ndarray:
+        return self.datasets[path].data
+
+    @property
+    def time(self) -> np.ndarray:
+        """Output times [s]."""
+        return self.datasets["time"].data if "time" in self.datasets else np.zeros(0)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def save(self, path) -> None:
+        """Write this run alone as a bridgetrain results file (atomically)."""
+        from bridgetrain.hdf5io import write_results
+        write_results(path, [self], self.config_toml)
+
+
+def summary_metrics(midspan_displacement: np.ndarray, midspan_acceleration: np.ndarray) -> dict:
+    """max_deflection [m] (largest downward midspan displacement, positive) and
+    max_acceleration [m s-2] (largest |vertical midspan acceleration|)."""
+    if midspan_displacement.size == 0:
+        return {"max_deflection": np.nan, "max_acceleration": np.nan}
+    return {"max_deflection": float(max(0.0, -midspan_displacement[:, 2].min())),
+            "max_acceleration": float(np.abs(midspan_acceleration[:, 2]).max())}

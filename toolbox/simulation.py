@@ -1,0 +1,168 @@
+"""Assemble a Case into an Exudyn system, solve it, and return a Result.
+
+Sequence: span + bearings + gravity -> static equilibrium under dead load (the initial state)
+-> moving axle forces written to the segment loads in a vectorised pre-step function (the time
+Exudyn passes there is the end of the step, so loads are consistent with the implicit step)
+-> generalized-alpha time integration -> in-memory sensors -> Result with every output measured
+from the dead-load equilibrium.
+"""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass
+
+import numpy as np
+
+from bridgetrain import exudyn_adapter as xa
+from bridgetrain.case import Case
+from bridgetrain.errors import SolverError
+from bridgetrain.models.moving_loads import segment_loads
+from bridgetrain.models.span import add_span, span_geometry
+from bridgetrain.models.supports import add_bearings, default_bearings
+from bridgetrain.result import Result, Series, summary_metrics
+
+
+@dataclass
+class SpanModel:
+    """An assembled span in an Exudyn system, with the handles a run needs."""
+
+    sc: object
+    mbs: object
+    params: object
+    geometry: object
+    handles: object
+    bearings: list
+
+
+def build_span_model(case: Case, gravity: bool = True) -> SpanModel:
+    """Span, bearings and (optionally) gravity in a new Exudyn system; not yet assembled."""
+    sc, mbs = xa.new_system()
+    p = case.span
+    geo = span_geometry(p)
+    handles = add_span(mbs, p, geo, case.config["solver"]["gravity"] if gravity else 0.0)
+    bearings = add_bearings(mbs, handles, geo, default_bearings(p))
+    return SpanModel(sc, mbs, p, geo, handles, bearings)
+
+
+def apply_segment_loads(model: SpanModel, forces: np.ndarray, moments: np.ndarray) -> None:
+    """Write per-segment force (N,3) [N] and moment (N,3) [N m] to the span's load slots."""
+    mbs, h = model.mbs, model.handles
+    for i in range(forces.shape[0]):
+        mbs.SetLoadParameter(h.force_loads[i], "loadVector", forces[i].tolist())
+        mbs.SetLoadParameter(h.torque_loads[i], "loadVector", moments[i].tolist())
+
+
+class _MovingForces:
+    """Pre-step function: axle forces at the end-of-step time t, one vectorised call per step."""
+
+    def __init__(self, model: SpanModel, case: Case, progress=None):
+        self.model, self.motion = model, case.motion
+        self.offsets, self.loads = case.axle_positions, case.axle_loads
+        self.e = model.params.track_eccentricity
+        self.progress = progress
+        self.loaded = np.zeros(model.geometry.x_ref.size, dtype=bool)
+
+    def loads_at(self, t: float):
+        x = self.motion.position(t) - self.offsets
+        return segment_loads(x, self.loads, self.model.geometry, self.e)
+
+    def apply(self, t: float) -> None:
+        f, m = self.loads_at(t)
+        active = f[:, 2] != 0.0
+        mbs, h = self.model.mbs, self.model.handles
+        for i in np.flatnonzero(active | self.loaded):  # only segments that carry or carried load
+            mbs.SetLoadParameter(h.force_loads[i], "loadVector", f[i].tolist())
+            mbs.SetLoadParameter(h.torque_loads[i], "loadVector", m[i].tolist())
+        self.loaded = active
+
+    def __call__(self, mbs, t):
+        self.apply(t)
+        if self.progress is not None:
+            self.progress(t)
+        return True
+
+
+def run(case: Case, name: str = "run", progress=None) -> Result:
+    """Simulate one crossing of ``case``; never raises for a solver failure.
+
+    A failed run returns a Result with status "failed", the message and the time reached.
+    ``progress``, if given, is called with the simulated time [s] once per step.
+    """
+    start = _time.perf_counter()
+    result = Result(name=name, config_toml=case.toml, speed=case.speed)
+    try:
+        _simulate(case, result, progress)
+    except SolverError as exc:
+        result.status, result.message, result.time_reached = "failed", str(exc), exc.time_reached
+    result.wall_time = _time.perf_counter() - start
+    return result
+
+
+def _simulate(case: Case, result: Result, progress) -> None:
+    model = build_span_model(case)
+    mbs, geo, h = model.mbs, model.geometry, model.handles
+    p = model.params
+    OVT = xa.OVT
+
+    x_mid = 0.5 * p.length
+    i_mid = int(geo.segment_of(x_mid))
+    local_mid = [x_mid - geo.x_ref[i_mid], 0.0, 0.0]
+    s_mid = {v: xa.body_sensor(mbs, h.bodies[i_mid], local_mid, getattr(OVT, v))
+             for v in ("Position", "Velocity", "Acceleration")}
+    s_seg = {v: [xa.node_sensor(mbs, n, getattr(OVT, v)) for n in h.nodes]
+             for v in ("Displacement", "Rotation", "Velocity", "Acceleration")}
+    s_brg = [[(xa.object_sensor(mbs, o, getattr(OVT, var)), sign) for o, var, sign in bh.objects]
+             for bh in model.bearings]
+    mbs.Assemble()
+
+    xa.solve_static(mbs)  # dead load; becomes the initial state
+    static = {s: xa.sensor_value(mbs, s) for s in [*s_mid.values(), *sum(s_seg.values(), [])]}
+    s = case.config["solver"]
+    # Dead-load reactions from the dynamic solver itself, one step at rest: Exudyn 1.13's static
+    # solver reports constraint forces with the opposite sign of the dynamic solver's.
+    xa.solve_dynamic(mbs, xa.dynamic_settings(s["time_step"], s["time_step"], s["spectral_radius"], 0.0))
+    dead_reactions = np.array([sum((sign * xa.sensor_history(mbs, sn)[1][0] for sn, sign in objs), np.zeros(3))
+                               for objs in s_brg])
+
+    loads = _MovingForces(model, case, progress)
+    loads.apply(0.0)  # loads present when the initial accelerations are computed
+    mbs.SetPreStepUserFunction(loads)
+    end_time = case.end_time()
+    xa.solve_dynamic(mbs, xa.dynamic_settings(end_time, s["time_step"], s["spectral_radius"], s["output_step"]))
+    result.time_reached = end_time
+
+    def hist(sensor, subtract=True):
+        t, v = xa.sensor_history(mbs, sensor)
+        return t, (v - static[sensor]) if subtract else v
+
+    t, _ = hist(s_mid["Position"])
+    ds = result.datasets
+    ds["time"] = Series(t, "s", "output times", time_axis=False)
+    names = {"Position": "displacement", "Velocity": "velocity", "Acceleration": "acceleration"}
+    units = {"Position": "m", "Velocity": "m s-1", "Acceleration": "m s-2"}
+    for v, sensor in s_mid.items():
+        ds[f"bridge/midspan/{names[v]}"] = Series(
+            hist(sensor)[1], units[v], f"span axis point at x = L/2 = {x_mid:g} m, global x,y,z, "
+            "from the dead-load equilibrium", {"x": x_mid})
+    seg_meta = {"Displacement": ("displacement", "m"), "Rotation": ("rotation", "rad"),
+                "Velocity": ("velocity", "m s-1"), "Acceleration": ("acceleration", "m s-2")}
+    for v, sensors in s_seg.items():
+        key, unit = seg_meta[v]
+        data = np.stack([hist(sn)[1] for sn in sensors], axis=1)
+        desc = ("Tait-Bryan rotations x,y,z of the segments" if v == "Rotation"
+                else f"{key} of the segment reference points, global x,y,z")
+        ds[f"bridge/segments/{key}"] = Series(data, unit, desc + ", from the dead-load equilibrium")
+    ds["bridge/segments/x"] = Series(geo.x_ref.copy(), "m", "x of the segment reference points", time_axis=False)
+    forces = np.stack([sum((sign * hist(sn, False)[1] for sn, sign in objs), np.zeros((t.size, 3)))
+                       for objs in s_brg], axis=1)
+    bnames = [bh.bearing.name for bh in model.bearings]
+    ds["bridge/supports/force"] = Series(
+        forces - dead_reactions[None], "N", "bearing force on the span, global x,y,z, train-induced "
+        "(dead-load reaction subtracted)", {"names": bnames})
+    ds["bridge/supports/dead_load_force"] = Series(
+        dead_reactions, "N", "bearing force on the span under dead load", {"names": bnames}, time_axis=False)
+    ds["train/position"] = Series(case.motion.position(t), "m", "x of the first axle from the span start")
+    ds["train/speed"] = Series(case.motion.velocity(t), "m s-1", "train speed")
+    ds["train/axle_positions"] = Series(case.axle_positions, "m", "axle positions behind the first axle", time_axis=False)
+    ds["train/axle_loads"] = Series(case.axle_loads, "N", "axle loads", time_axis=False)
+    result.summary = summary_metrics(ds["bridge/midspan/displacement"].data, ds["bridge/midspan/acceleration"].data)

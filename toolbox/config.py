@@ -96,7 +96,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("time_step", "float", 1.0e-3, "s", "integration time step", 1.0e-6, 1.0e-2),
         _k("end_time", "float", 0.0, "s", "simulated time, 0 = until the last axle has left plus after_time", 0.0, 3600.0),
         _k("after_time", "float", 0.5, "s", "free vibration after the last axle has left", 0.0, 600.0),
-        _k("spectral_radius", "float", 0.9, "-", "generalized-alpha spectral radius at infinite frequency", 0.0, 1.0),
+        _k("spectral_radius", "float", 0.6, "-", "generalized-alpha spectral radius at infinite frequency", 0.0, 1.0),
         _k("output_step", "float", 0.0, "s", "sampling interval of the outputs, 0 = every time step", 0.0, 10.0),
         _k("gravity", "float", 9.81, "m s-2", "gravitational acceleration (dead load)", 0.0, 100.0),
     ]},

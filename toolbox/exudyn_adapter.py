@@ -22,20 +22,20 @@ def new_system():
 
 
 def _silence(settings) -> None:
-    settings.solutionSettings.writeSolutionToFile = False
-    settings.solutionSettings.sensorsStoreAndWriteFiles = True  # needed for storeInternal sensors
-    settings.solutionSettings.writeRestartFile = False
+    settings.solution.file.write = False
+    settings.solution.sensors.active = True  # needed for storeInternal sensors
+    settings.solution.restart.write = False
     settings.timeIntegration.verboseMode = 0
     settings.staticSolver.verboseMode = 0
-    settings.displayComputationTime = False
-    settings.displayStatistics = False
+    settings.show.computationTime = False
+    settings.show.statistics = False
 
 
 def static_settings():
     """Settings for the dead-load static solution (sparse, tight tolerance)."""
     s = exu.SimulationSettings()
     _silence(s)
-    s.linearSolverType = exu.LinearSolverType.EigenSparse
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     s.staticSolver.newton.relativeTolerance = 1e-7
     s.staticSolver.newton.absoluteTolerance = 1e-6
     return s
@@ -45,7 +45,7 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
     """Implicit generalized-alpha settings for a fixed-step run."""
     s = exu.SimulationSettings()
     _silence(s)
-    s.linearSolverType = exu.LinearSolverType.EigenSparse
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     ti = s.timeIntegration
     ti.endTime = float(end_time)
     ti.numberOfSteps = max(1, int(round(end_time / time_step)))
@@ -56,7 +56,7 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
     ti.newton.absoluteTolerance = 1e-2  # N; round-off floor of the span system is ~1e-3 N
     ti.adaptiveStep = False
     ti.discontinuous.useRecommendedStepSize = False
-    s.solutionSettings.sensorsWritePeriod = float(output_step) if output_step > 0 else float(time_step)
+    s.solution.sensors.writePeriod = float(output_step) if output_step > 0 else float(time_step)
     return s
 
 

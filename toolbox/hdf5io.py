@@ -5,7 +5,8 @@
     /config           the resolved configuration (TOML text) of the file's case
     /runs/<name>/     one group per run; attrs status, message, wall_time [s], time_reached [s],
                       speed [m s-1]; a "config" string dataset; time (dimension scale) and outputs
-    /summary/         run, status, speed, max_deflection, max_acceleration (one entry per run)
+    /summary/         run, status, speed, max_deflection, max_acceleration,
+                      max_acceleration_en1990 (one entry per run, in run order)
 
 Every dataset has a ``units`` attribute. Files are written to ``<path>.partial`` and renamed
 when complete, so a reader never sees a half-written file under the final name; finished runs
@@ -25,7 +26,8 @@ from bridgetrain.errors import ConfigError
 
 FORMAT = "bridgetrain-results"
 FORMAT_VERSION = 1
-SUMMARY_UNITS = {"speed": "m s-1", "max_deflection": "m", "max_acceleration": "m s-2"}
+SUMMARY_UNITS = {"speed": "m s-1", "max_deflection": "m", "max_acceleration": "m s-2",
+                 "max_acceleration_en1990": "m s-2"}
 _STR = h5py.string_dtype()
 
 
@@ -49,7 +51,7 @@ class ResultsWriter:
     written, the file is marked ``complete = False`` and still renamed, so nothing finished is lost.
     """
 
-    def __init__(self, path, config_text: str, study: dict | None = None):
+    def __init__(self, path, config_text: str, study: dict | None = None, order: list[str] | None = None):
         from bridgetrain.exudyn_adapter import VERSION as exudyn_version
 
         self.path = Path(path)
@@ -65,6 +67,7 @@ class ResultsWriter:
         self.file.create_dataset("config", data=config_text, dtype=_STR)
         self.file.create_group("runs")
         self.rows: list[dict] = []
+        self.order = order
 
     def add(self, result) -> None:
         """Write one run (a Result) and flush it to disk."""
@@ -83,11 +86,15 @@ class ResultsWriter:
             if series.time_axis and time is not None:
                 ds.dims[0].attach_scale(time)
         self.rows.append({"run": result.name, "status": result.status, "speed": result.speed,
-                          **{k: result.summary.get(k, np.nan) for k in ("max_deflection", "max_acceleration")}})
+                          **{k: result.summary.get(k, np.nan) for k in SUMMARY_UNITS if k != "speed"}})
         self.file.flush()
 
-    def finish(self, complete: bool = True) -> Path:
-        """Write the summary, close, and move the file to its final name."""
+    def finish(self, complete: bool = True, order: list[str] | None = None) -> Path:
+        """Write the summary (rows in ``order`` of run names if given), close, and move the file
+        to its final name."""
+        if order:
+            rank = {name: k for k, name in enumerate(order)}
+            self.rows.sort(key=lambda r: rank.get(r["run"], len(rank)))
         s = self.file.create_group("summary")
         s.create_dataset("run", data=[r["run"] for r in self.rows], dtype=_STR)
         s.create_dataset("status", data=[r["status"] for r in self.rows], dtype=_STR)
@@ -106,7 +113,7 @@ class ResultsWriter:
 
     def __exit__(self, exc_type, exc, tb):
         if self.file.id.valid:
-            self.finish(complete=exc_type is None)
+            self.finish(complete=exc_type is None, order=self.order)
         return False
 
 

@@ -20,6 +20,7 @@ from bridgetrain.models.moving_loads import segment_loads
 from bridgetrain.models.span import add_span, span_geometry
 from bridgetrain.models.supports import add_bearings, default_bearings
 from bridgetrain.result import Result, Series, summary_metrics
+from bridgetrain.signals import en1990_cutoff
 
 
 @dataclass
@@ -165,4 +166,8 @@ def _simulate(case: Case, result: Result, progress) -> None:
     ds["train/speed"] = Series(case.motion.velocity(t), "m s-1", "train speed")
     ds["train/axle_positions"] = Series(case.axle_positions, "m", "axle positions behind the first axle", time_axis=False)
     ds["train/axle_loads"] = Series(case.axle_loads, "N", "axle loads", time_axis=False)
-    result.summary = summary_metrics(ds["bridge/midspan/displacement"].data, ds["bridge/midspan/acceleration"].data)
+    cutoff = en1990_cutoff(p.euler_bernoulli_vertical(1), p.euler_bernoulli_vertical(3))
+    dt = float(t[1] - t[0]) if t.size > 1 else s["time_step"]
+    ds["bridge/midspan/acceleration"].attrs["en1990_cutoff_Hz"] = cutoff
+    result.summary = summary_metrics(ds["bridge/midspan/displacement"].data,
+                                     ds["bridge/midspan/acceleration"].data, dt, cutoff)

@@ -60,7 +60,7 @@ def sweep(case: Case, speeds, path, executor: Executor | None = None, workers: i
     bar = _progress_bar(len(specs), progress)
     results = {}
     try:
-        with ResultsWriter(path, case.toml, {"study": "sweep"}) as writer:
+        with ResultsWriter(path, case.toml, {"study": "sweep"}, order=[s[1] for s in specs]) as writer:
             futures = {executor.submit(_run_spec, s): s[1] for s in specs}
             for fut in as_completed(futures):
                 res = fut.result()

@@ -118,7 +118,9 @@ class ResultsWriter:
 
 
 def _write(group, path: str, series):
-    ds = group.create_dataset(path, data=np.asarray(series.data))
+    data = np.asarray(series.data)
+    big = data.size >= 4096  # gzip (always available in h5py) for time series; small ones plain
+    ds = group.create_dataset(path, data=data, **({"compression": "gzip", "compression_opts": 4, "shuffle": True} if big else {}))
     ds.attrs["units"] = series.units
     if series.description:
         ds.attrs["description"] = series.description

@@ -35,7 +35,10 @@ def resolve_axles(train: dict) -> None:
         raise ConfigError(missing, None, "given together with "
                           + ("train.axle_positions" if loads is None else "train.axle_loads"))
     if pos is None:
-        if train["kind"] == "hslm":
+        if train["kind"] == "sprung-mass":
+            x, p = np.zeros(1), np.array([(train["mass"] + train["wheel_mass"]) * G_STANDARD])
+            train["name"] = train["name"] or "sprung mass"
+        elif train["kind"] == "hslm":
             if not train["name"]:
                 raise ConfigError("train.name", "", "an HSLM train A1..A10 for kind = 'hslm'")
             x, p = hslm.hslm_train(train["name"])

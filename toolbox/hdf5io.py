@@ -27,7 +27,7 @@ from bridgetrain.errors import ConfigError
 FORMAT = "bridgetrain-results"
 FORMAT_VERSION = 1
 SUMMARY_UNITS = {"speed": "m s-1", "max_deflection": "m", "max_acceleration": "m s-2",
-                 "max_acceleration_en1990": "m s-2"}
+                 "max_acceleration_en1990": "m s-2", "max_wheel_unloading": "-", "max_Y_over_Q": "-"}
 _STR = h5py.string_dtype()
 
 

@@ -104,6 +104,8 @@ def _simulate(case: Case, result: Result, progress) -> None:
     mbs, geo, h = model.mbs, model.geometry, model.handles
     p = model.params
     OVT = xa.OVT
+    s = case.config["solver"]
+    train = _train_model(case, model)
 
     x_mid = 0.5 * p.length
     i_mid = int(geo.segment_of(x_mid))
@@ -114,22 +116,23 @@ def _simulate(case: Case, result: Result, progress) -> None:
              for v in ("Displacement", "Rotation", "Velocity", "Acceleration")}
     s_brg = [[(xa.object_sensor(mbs, o, getattr(OVT, var)), sign) for o, var, sign in bh.objects]
              for bh in model.bearings]
+    train.add_sensors()
     mbs.Assemble()
+    train.after_assemble()
 
-    xa.solve_static(mbs)  # dead load; becomes the initial state
-    static = {s: xa.sensor_value(mbs, s) for s in [*s_mid.values(), *sum(s_seg.values(), [])]}
-    s = case.config["solver"]
+    xa.solve_static(mbs)  # dead load of span and train; becomes the initial state
+    static = {sn: xa.sensor_value(mbs, sn) for sn in [*s_mid.values(), *sum(s_seg.values(), [])]}
+    train.record_static()
     # Dead-load reactions from the dynamic solver itself, one step at rest: Exudyn 1.13's static
     # solver reports constraint forces with the opposite sign of the dynamic solver's.
     xa.solve_dynamic(mbs, xa.dynamic_settings(s["time_step"], s["time_step"], s["spectral_radius"], 0.0))
     dead_reactions = np.array([sum((sign * xa.sensor_history(mbs, sn)[1][0] for sn, sign in objs), np.zeros(3))
                                for objs in s_brg])
 
-    loads = _MovingForces(model, case, progress)
-    loads.apply(0.0)  # loads present when the initial accelerations are computed
-    mbs.SetPreStepUserFunction(loads)
+    train.prepare_dynamic(progress)
+    mbs.SetPreStepUserFunction(train)
     end_time = case.end_time()
-    xa.solve_dynamic(mbs, xa.dynamic_settings(end_time, s["time_step"], s["spectral_radius"], s["output_step"]))
+    xa.solve_dynamic(mbs, xa.dynamic_settings(end_time, s["time_step"], s["spectral_radius"], train.output_step))
     result.time_reached = end_time
 
     def hist(sensor, subtract=True):
@@ -166,8 +169,47 @@ def _simulate(case: Case, result: Result, progress) -> None:
     ds["train/speed"] = Series(case.motion.velocity(t), "m s-1", "train speed")
     ds["train/axle_positions"] = Series(case.axle_positions, "m", "axle positions behind the first axle", time_axis=False)
     ds["train/axle_loads"] = Series(case.axle_loads, "N", "axle loads", time_axis=False)
+    ds.update(train.outputs(t))
     cutoff = en1990_cutoff(p.euler_bernoulli_vertical(1), p.euler_bernoulli_vertical(3))
     dt = float(t[1] - t[0]) if t.size > 1 else s["time_step"]
     ds["bridge/midspan/acceleration"].attrs["en1990_cutoff_Hz"] = cutoff
     result.summary = summary_metrics(ds["bridge/midspan/displacement"].data,
                                      ds["bridge/midspan/acceleration"].data, dt, cutoff)
+    result.summary.update(train.summary(ds))
+
+
+def _train_model(case: Case, model: SpanModel):
+    if case.config["train"]["kind"] in ("sprung-mass", "freight"):
+        from bridgetrain.multibody_train import MultibodyTrain
+        return MultibodyTrain(case, model)
+    return _MovingForceTrain(case, model)
+
+
+class _MovingForceTrain:
+    """The moving-force train behind the common train interface of ``_simulate``."""
+
+    def __init__(self, case: Case, model: SpanModel):
+        self.case, self.model = case, model
+        self.output_step = case.config["solver"]["output_step"]
+
+    def add_sensors(self):
+        pass
+
+    def after_assemble(self):
+        pass
+
+    def record_static(self):
+        pass
+
+    def prepare_dynamic(self, progress):
+        self.loads = _MovingForces(self.model, self.case, progress)
+        self.loads.apply(0.0)  # loads present when the initial accelerations are computed
+
+    def __call__(self, mbs, t):
+        return self.loads(mbs, t)
+
+    def outputs(self, t):
+        return {}
+
+    def summary(self, ds):
+        return {}

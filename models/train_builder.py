@@ -1,0 +1,70 @@
+"""Trains of rigid-body vehicles as VehicleSpecs: a sprung mass, or a freight train of wagons.
+
+Placement: the first axle (or the sprung mass) at x = start_position; z = 0 is the top of rail,
+the assembly adds the rail height of the span. Couplers join consecutive car bodies at coupler
+height; the first wagon's wheelsets are driven (their x follows the speed profile, the rest of
+the train is pulled through the couplers: the tractive effort of a locomotive at the front).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from bridgetrain.models.vehicle import BodySpec, ConnectionSpec, VehicleSpec, WheelSpec
+from bridgetrain.models.wagon import coupler_params, first_axle_offset, wagon_length, wagon_spec
+
+
+@dataclass(frozen=True)
+class PointContactLaw:
+    """Unilateral normal contact only (no creep): the sprung-mass wheel. k [N/m], c [N s/m]."""
+
+    normal_stiffness: float
+    normal_damping: float
+
+
+def sprung_mass_spec(train: dict, start_position: float) -> VehicleSpec:
+    """One moving oscillator: ``mass`` on a spring-damper (stiffness, damping); with
+    ``wheel_mass`` > 0 the spring sits on a ``wheel`` body in contact with the rail (contact
+    stiffness ``contact_stiffness``), else directly on the rail (massless wheel). Only the
+    vertical motion is free; x follows the speed profile."""
+    spec = VehicleSpec()
+    m, k, c, mw = train["mass"], train["stiffness"], train["damping"], train["wheel_mass"]
+    inertia = (m * 0.1, m * 0.1, m * 0.1)  # irrelevant: rotations are held
+    spec.bodies.append(BodySpec("mass", m, inertia, (start_position, 0.0, 1.0)))
+    spec.fixed["mass"] = (1, 3, 4, 5)
+    spec.driven.append("mass")
+    if mw > 0:
+        spec.bodies.append(BodySpec("wheel", mw, (mw * 0.1,) * 3, (start_position, 0.0, 0.5)))
+        spec.fixed["wheel"] = (1, 3, 4, 5)
+        spec.driven.append("wheel")
+        spec.connections.append(ConnectionSpec("suspension", "suspension", "wheel", "mass",
+                                               (start_position, 0.0, 0.75), (0, 0, k, 0, 0, 0), (0, 0, c, 0, 0, 0)))
+        spec.wheels.append(WheelSpec("wheel", "wheel", 0, (0.0, 0.0, -0.5)))
+        spec.laws["wheel"] = PointContactLaw(train["contact_stiffness"], 0.0)
+    else:
+        spec.wheels.append(WheelSpec("mass", "mass", 0, (0.0, 0.0, -1.0)))
+        spec.laws["mass"] = PointContactLaw(k, c)
+    return spec
+
+
+def freight_train_spec(train: dict, start_position: float) -> tuple[VehicleSpec, list]:
+    """``wagons`` wagons of preset ``wagon`` coupled in a row, first axle at start_position.
+
+    Returns the spec and the coupler names (front to rear)."""
+    preset, n = train["wagon"], train["wagons"]
+    length = wagon_length(preset)
+    x_centre = start_position - first_axle_offset(preset)
+    spec = VehicleSpec()
+    couplers = []
+    cp = coupler_params(preset)
+    for k in range(n):
+        tag = f"w{k + 1:02d}"
+        spec.extend(wagon_spec(preset, tag).shifted(dx=x_centre - k * length))
+        if k > 0:
+            name = f"c{k:02d}"
+            x = x_centre - (k - 0.5) * length
+            spec.connections.append(ConnectionSpec(
+                "coupler", name, f"w{k:02d}.body", f"{tag}.body", (x, 0.0, cp["height"]),
+                (cp["stiffness"], 0, 0, 0, 0, 0), (cp["damping"], 0, 0, 0, 0, 0)))
+            couplers.append(name)
+    spec.driven = [f"w01.ws{i}" for i in range(1, 5)]
+    return spec, couplers

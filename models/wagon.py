@@ -1,0 +1,96 @@
+"""A four-axle freight wagon on two three-piece bogies (18-100 default) as a VehicleSpec.
+
+Bodies (names as in the results file): ``wNN.body``, ``wNN.cargo`` (if the preset has cargo),
+``wNN.bogie{1,2}.bolster``, ``wNN.bogie{1,2}.sideframe_{left,right}``, ``wNN.ws{1..4}``
+(bogie 1 and ws1 at the front). Connections per wagon: 4 spring sets (bolster - side frame),
+8 axle boxes (side frame - wheelset), 2 centre plates and 4 side bearers (body - bolster),
+1 cargo attachment (body - cargo). Couplers between wagons are added by models/train_builder.py.
+Geometry: x forward from the wagon centre, y left, z up from the top of rail (TOR).
+"""
+from __future__ import annotations
+
+from bridgetrain.errors import ConfigError
+from bridgetrain.models import presets
+from bridgetrain.models.vehicle import BodySpec, ConnectionSpec, VehicleSpec, WheelSpec
+from bridgetrain.models.wheel_rail import linear_law_from_preset
+
+G = 9.80665  # m s-2, for the static wheel load of the contact linearisation
+
+
+def wagon_preset_data(name: str) -> dict:
+    """The full parameter set of a wagon preset; ConfigError if it has no multibody data."""
+    data = presets.wagon_preset(name)
+    missing = [t for t in ("body", "bogie", "suspension", "coupler", "wheel_rail") if t not in data]
+    if missing:
+        raise ConfigError("train.wagon", name, "a wagon preset with multibody data",
+                          f"missing tables {missing}")
+    return data
+
+
+def wagon_spec(preset: str, tag: str, gravity: float = G) -> VehicleSpec:
+    """The wagon ``preset`` centred at x = 0 on the rails (z = 0 at the top of rail)."""
+    d = wagon_preset_data(preset)
+    body, bogie, susp, ax = d["body"], d["bogie"], d["suspension"], d["axles"]
+    cargo = d.get("cargo", {"mass": 0.0})
+    spec = VehicleSpec()
+    r0, e0 = bogie["wheel_radius"], bogie["contact_half_spacing"]
+    yj, ys, yb = bogie["journal_half_spacing"], bogie["spring_set_half_spacing"], bogie["side_bearer_half_spacing"]
+    a2, w2 = ax["bogie_centre_distance"] / 2, ax["wheelbase"] / 2
+    static_wheel_load = ax["gross_mass"] * G / 8
+    law = linear_law_from_preset(d["wheel_rail"], bogie, static_wheel_load)
+
+    def add(name, mass, inertia, pos):
+        spec.bodies.append(BodySpec(f"{tag}.{name}", float(mass), tuple(float(v) for v in inertia), tuple(float(v) for v in pos)))
+
+    def connect(kind, name, b0, b1, pos, key):
+        spec.connections.append(ConnectionSpec(kind, f"{tag}.{name}", f"{tag}.{b0}", f"{tag}.{b1}",
+                                               tuple(float(v) for v in pos),
+                                               tuple(susp[f"{key}_stiffness"]) if key else tuple(cargo["stiffness"]),
+                                               tuple(susp[f"{key}_damping"]) if key else tuple(cargo["damping"])))
+
+    add("body", body["mass"], body["inertia"], (0.0, 0.0, body["cog_height"]))
+    if cargo["mass"] > 0:
+        add("cargo", cargo["mass"], cargo["inertia"], (0.0, 0.0, cargo["cog_height"]))
+        if cargo.get("attachment", "rigid") == "rigid":
+            k, c = (1e9,) * 3 + (1e10,) * 3, (1e6,) * 3 + (1e7,) * 3   # stiff: modes far above 100 Hz
+            spec.connections.append(ConnectionSpec("cargo", f"{tag}.cargo", f"{tag}.body", f"{tag}.cargo",
+                                                   (0.0, 0.0, cargo["cog_height"]), k, c))
+        else:
+            connect("cargo", "cargo", "body", "cargo", (0.0, 0.0, cargo["cog_height"]), None)
+    for ib, xb in enumerate((a2, -a2), start=1):
+        bg = f"bogie{ib}"
+        add(f"{bg}.bolster", bogie["bolster_mass"], bogie["bolster_inertia"], (xb, 0.0, bogie["bolster_cog_height"]))
+        connect("centre_plate", f"{bg}.centre_plate", "body", f"{bg}.bolster", (xb, 0.0, bogie["centre_plate_height"]), "centre_plate")
+        for side, s in (("left", 1), ("right", -1)):
+            add(f"{bg}.sideframe_{side}", bogie["side_frame_mass"], bogie["side_frame_inertia"],
+                (xb, s * yj, bogie["side_frame_cog_height"]))
+            connect("spring_set", f"{bg}.spring_set_{side}", f"{bg}.bolster", f"{bg}.sideframe_{side}",
+                    (xb, s * ys, bogie["bolster_cog_height"]), "spring_set")
+            connect("side_bearer", f"{bg}.side_bearer_{side}", "body", f"{bg}.bolster",
+                    (xb, s * yb, bogie["centre_plate_height"]), "side_bearer")
+        for iw, xw in enumerate((xb + w2, xb - w2)):
+            ws = f"ws{2 * (ib - 1) + iw + 1}"
+            add(ws, bogie["wheelset_mass"], bogie["wheelset_inertia"], (xw, 0.0, r0))
+            spec.wheelsets.append(f"{tag}.{ws}")
+            spec.wheelset_laws[f"{tag}.{ws}"] = law
+            spec.fixed[f"{tag}.{ws}"] = (4,)  # spin held at zero (module docstring of vehicle.py)
+            for side, s in (("left", 1), ("right", -1)):
+                connect("axle_box", f"{ws}.axle_box_{side}", f"{bg}.sideframe_{side}", ws, (xw, s * yj, r0), "axle_box")
+                name = f"{tag}.{ws}.{side}"
+                spec.wheels.append(WheelSpec(name, f"{tag}.{ws}", s, (0.0, s * e0, -r0)))
+                spec.laws[name] = law
+    return spec
+
+
+def coupler_params(preset: str) -> dict:
+    return wagon_preset_data(preset)["coupler"]
+
+
+def wagon_length(preset: str) -> float:
+    return presets.wagon_preset(preset)["axles"]["length_over_couplers"]
+
+
+def first_axle_offset(preset: str) -> float:
+    """Distance [m] from the wagon centre forward to its first axle."""
+    ax = presets.wagon_preset(preset)["axles"]
+    return ax["bogie_centre_distance"] / 2 + ax["wheelbase"] / 2

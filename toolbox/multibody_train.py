@@ -1,0 +1,159 @@
+"""A train of rigid-body vehicles on the span: assembly, per-step contact update, outputs.
+
+Implements the train interface used by ``simulation._simulate`` (add_sensors, after_assemble,
+record_static, prepare_dynamic, __call__ as the pre-step function, outputs, summary).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from bridgetrain import exudyn_adapter as xa
+from bridgetrain.errors import ConfigError
+from bridgetrain.models.train_builder import freight_train_spec, sprung_mass_spec
+from bridgetrain.result import Series
+from bridgetrain.vehicle_assembly import ContactUpdater, add_vehicle
+
+FREIGHT_OUTPUT_STEP = 2e-3   # s, default sampling of freight-train runs (500 Hz)
+MAX_STATIC_WHEEL_LOAD = 250e3  # N, upper end of the linear contact law's calibration (Hertz/Kalker tables)
+
+
+def vehicle_spec(case):
+    """(VehicleSpec, coupler names) of the case's train."""
+    tr, start = case.config["train"], case.config["motion"]["start_position"]
+    if tr["kind"] == "sprung-mass":
+        return sprung_mass_spec(tr, start), []
+    return freight_train_spec(tr, start)
+
+
+def check_vehicle(case, spec) -> None:
+    """Bad input found before solving: wheel loads outside the contact law's range, a time step
+    too large for the stiffest wheel-rail contact."""
+    h = case.config["solver"]["time_step"]
+    masses = {b.name: b.mass for b in spec.bodies}
+    for w in spec.wheels:
+        law = spec.laws[w.name]
+        q0 = getattr(law, "static_wheel_load", None)
+        if q0 is not None and not 5e3 <= q0 <= MAX_STATIC_WHEEL_LOAD:
+            raise ConfigError("train.wagon", case.config["train"]["wagon"],
+                              f"static wheel loads of 5 .. {MAX_STATIC_WHEEL_LOAD / 1e3:g} kN for the linear contact law "
+                              f"(this vehicle: {q0 / 1e3:.1f} kN)")
+        n_wheels = sum(1 for v in spec.wheels if v.body == w.body)
+        f = np.sqrt(n_wheels * law.normal_stiffness / masses[w.body]) / (2 * np.pi)
+        if h > 1.0 / (8.0 * f):
+            raise ConfigError("solver.time_step", h, f"at most {1 / (8 * f):.3g} s = 1/(8 f_contact) for the "
+                              f"wheel-rail contact of {w.body} (f_contact = {f:.3g} Hz)")
+
+
+class MultibodyTrain:
+    def __init__(self, case, span_model):
+        self.case, self.span = case, span_model
+        self.mbs = span_model.mbs
+        self.spec, self.coupler_names = vehicle_spec(case)
+        check_vehicle(case, self.spec)
+        b = case.config["bridge"]
+        self.rail_height, self.ecc = b["rail_height"], b["track_eccentricity"]
+        g = case.config["solver"]["gravity"]
+        self.h = add_vehicle(self.mbs, span_model, self.spec, self.rail_height, g, case.speed)
+        out = case.config["solver"]["output_step"]
+        self.output_step = out if out > 0 else (FREIGHT_OUTPUT_STEP if case.config["train"]["kind"] == "freight" else 0.0)
+        self.progress = None
+
+    # --- train interface ------------------------------------------------------------
+    def add_sensors(self):
+        mbs, h, OVT = self.mbs, self.h, xa.OVT
+        self.s_body = {v: [xa.node_sensor(mbs, n, getattr(OVT, v)) for n in h.nodes]
+                       for v in ("Displacement", "Rotation", "Acceleration")}
+        self.s_gap = [xa.object_sensor(mbs, o, OVT.Distance) for o in h.wheel_contacts]
+        self.s_conn = [(xa.object_sensor(mbs, o, OVT.ForceLocal), xa.object_sensor(mbs, o, OVT.TorqueLocal))
+                       for _, o in h.connections]
+        self.s_creep = [xa.object_sensor(mbs, o, OVT.ForceLocal) for _, o, _, _ in h.creep]
+
+    def after_assemble(self):
+        self.updater = ContactUpdater(self.mbs, self.span, self.h, self.case.motion, self.rail_height, self.ecc,
+                                      self.case.config["solver"]["time_step"])
+        self.updater.update(0.0)
+
+    def record_static(self):
+        self.updater.set_camber(self.span.handles.nodes)
+        self.static = {s: np.atleast_1d(xa.sensor_value(self.mbs, s)) for s in sum(self.s_body.values(), []) + self.s_gap}
+
+    def prepare_dynamic(self, progress):
+        """The train moves at the initial speed from the first step (the static solution has none)."""
+        self.progress = progress
+        sd = self.mbs.systemData
+        import exudyn as exu
+        v = np.asarray(sd.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial)).copy()
+        v[self.updater.x_index] = self.case.motion.velocity(0.0)
+        sd.SetODE2Coordinates_t(v.tolist(), configuration=exu.ConfigurationType.Initial)
+
+    def __call__(self, mbs, t):
+        self.updater.update(t)
+        if self.progress is not None:
+            self.progress(t)
+        return True
+
+    # --- outputs ---------------------------------------------------------------------
+    def _hist(self, sensor, subtract=False):
+        _, v = xa.sensor_history(self.mbs, sensor)
+        return v - self.static[sensor] if subtract else v
+
+    def wheel_forces(self, t):
+        """(Q (n, n_w) [N], lift (n, n_w) [m], Q at static equilibrium (n_w,) [N])."""
+        h = self.h
+        gap = np.column_stack([self._hist(s)[:, 0] for s in self.s_gap])
+        rate = np.gradient(gap, t, axis=0) if t.size > 2 else np.zeros_like(gap)
+        q = np.where(gap < 0, np.maximum(0.0, -h.wheel_stiffness * gap - h.wheel_damping * rate), 0.0)
+        q_static = np.array([max(0.0, -k * self.static[s][0]) for k, s in zip(h.wheel_stiffness, self.s_gap)])
+        return q, np.maximum(gap, 0.0), q_static
+
+    def outputs(self, t):
+        spec, h = self.spec, self.h
+        ds = {}
+        travel = self.case.motion.position(t) - self.case.motion.position(0.0)
+        disp = np.stack([self._hist(s, True) for s in self.s_body["Displacement"]], axis=1)
+        disp[:, :, 0] -= travel[:, None]
+        names = [b.name for b in spec.bodies]
+        ds["train/bodies/displacement"] = Series(disp, "m", "COG displacement from the static equilibrium, "
+                                                 "global x,y,z (x relative to the nominal travel)", {"names": names})
+        ds["train/bodies/rotation"] = Series(np.stack([self._hist(s, True) for s in self.s_body["Rotation"]], axis=1),
+                                             "rad", "Tait-Bryan rotations x,y,z from the static equilibrium", {"names": names})
+        ds["train/bodies/acceleration"] = Series(np.stack([self._hist(s) for s in self.s_body["Acceleration"]], axis=1),
+                                                 "m s-2", "COG acceleration, global x,y,z", {"names": names})
+        q, lift, q_static = self.wheel_forces(t)
+        wnames = [w.name for w in spec.wheels]
+        ds["train/wheels/normal_force"] = Series(q, "N", "vertical wheel-rail contact force Q", {"names": wnames})
+        ds["train/wheels/static_normal_force"] = Series(q_static, "N", "Q at the static equilibrium",
+                                                        {"names": wnames}, time_axis=False)
+        ds["train/wheels/lift"] = Series(lift, "m", "gap between wheel and rail, > 0 when the wheel is off the rail",
+                                         {"names": wnames})
+        y = np.zeros_like(q)
+        ws_of = {name: k for k, name in enumerate(spec.wheelsets)}
+        for j, w in enumerate(spec.wheels):
+            if w.body in ws_of:  # linear theory: both wheels of a wheelset share its creep force equally
+                y[:, j] = -0.5 * self._hist(self.s_creep[ws_of[w.body]])[:, 1]
+        ds["train/wheels/lateral_force"] = Series(y, "N", "lateral force Y of the rail on the wheel, +y",
+                                                  {"names": wnames})
+        kinds = {}
+        for k, (c, _) in enumerate(h.connections):
+            kinds.setdefault(c.kind, []).append(k)
+        for kind, idx in kinds.items():
+            f = np.stack([self._hist(self.s_conn[k][0]) for k in idx], axis=1)
+            m = np.stack([self._hist(self.s_conn[k][1]) for k in idx], axis=1)
+            attrs = {"names": [h.connections[k][0].name for k in idx],
+                     "body0": [h.connections[k][0].body0 for k in idx]}
+            ds[f"train/connections/{kind}/force"] = Series(
+                f, "N", "force of the element on its first body (attr body0), axes of that body; total (static included)", attrs)
+            ds[f"train/connections/{kind}/moment"] = Series(m, "N m", "moment of the element on its first body", attrs)
+        if "coupler" in kinds:
+            ds["train/couplers/force"] = Series(-ds["train/connections/coupler/force"].data[:, :, 0], "N",
+                                                "coupler force, longitudinal, tension positive", {"names": self.coupler_names})
+        return ds
+
+    def summary(self, ds):
+        q = ds["train/wheels/normal_force"].data
+        q0 = ds["train/wheels/static_normal_force"].data
+        y = ds["train/wheels/lateral_force"].data
+        unloading = float(np.max((q0[None, :] - q) / q0[None, :])) if q.size else np.nan
+        with np.errstate(divide="ignore", invalid="ignore"):
+            yq = np.where(q > 0.1 * q0[None, :], np.abs(y) / q, 0.0)
+        return {"max_wheel_unloading": unloading, "max_Y_over_Q": float(yq.max()) if yq.size else np.nan}

@@ -1,0 +1,193 @@
+"""Vehicles into Exudyn, and the moving wheel-rail contact over the segment chain.
+
+Everything in the Newton loop is Exudyn C++: rigid bodies (Tait-Bryan nodes at each COG),
+ObjectConnectorRigidBodySpringDamper for every suspension element and coupler, per wheel an
+ObjectContactCoordinate (unilateral, active set) on a MarkerBodiesRelativeTranslationCoordinate
+between the rail point and the wheel's contact point, and per wheelset a creep connector
+(ObjectConnectorRigidBodySpringDamper with the 6x6 matrices of models/wheel_rail.py).
+
+Moving contact: once per time step one vectorised pre-step call predicts every wheel's x at
+the end of the step, moves the rail-side markers there (local position on the segment carrying
+that point, or on the rigid ground before/after the span), re-targets a marker to the next
+segment when a wheel crosses a link and then calls ``mbs.AssembleLTGLists()`` (required after a
+marker changes body). Driven bodies follow the speed profile through coordinate constraints
+whose offsets are written in the same call. Rails lie ``rail_height`` above the span axis and
+follow the segment they sit on; the track's flexibility (rail pad, sleeper, ballast) is a spring
+in series with the Hertz contact (models/wheel_rail.py), not separate bodies.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import exudyn.itemInterface as ei
+
+from bridgetrain import exudyn_adapter as xa
+from bridgetrain.models.train_builder import PointContactLaw
+
+
+@dataclass
+class VehicleHandles:
+    spec: object
+    nodes: list = field(default_factory=list)
+    bodies: list = field(default_factory=list)
+    connections: list = field(default_factory=list)  # (spec, object)
+    driven: list = field(default_factory=list)        # (constraint object, initial x)
+    wheel_rel_markers: list = field(default_factory=list)
+    wheel_contacts: list = field(default_factory=list)
+    wheel_x_body: np.ndarray = None                   # body index (in spec) of each wheel
+    wheel_offsets: np.ndarray = None                  # (n_wheels, 3) contact point offsets
+    wheel_rail_y: np.ndarray = None
+    wheel_stiffness: np.ndarray = None
+    wheel_damping: np.ndarray = None
+    creep: list = field(default_factory=list)         # (wheelset body index, connector, rail marker, law)
+    current_body: np.ndarray = None                   # Exudyn body each rail marker sits on (wheels)
+    creep_body: np.ndarray = None
+
+
+def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed: float) -> VehicleHandles:
+    """Add bodies, connections, constraints and contact items of ``spec`` to the system."""
+    h = VehicleHandles(spec)
+    ground = span_model.handles.ground
+    ground_node = mbs.AddNode(ei.NodePointGround())
+    ground_coord = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
+    lift = np.array([0.0, 0.0, rail_height])
+    index = spec.body_index()
+    pos = np.array([np.add(b.position, lift) for b in spec.bodies])
+    for b, p in zip(spec.bodies, pos):
+        node = mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[*p, 0, 0, 0]))
+        body = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=node, mass=b.mass, inertia=[*b.inertia, 0, 0, 0]))
+        if gravity:
+            mm = mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=body))
+            mbs.AddLoad(ei.LoadMassProportional(markerNumber=mm, loadVector=[0, 0, -gravity]))
+        h.nodes.append(node)
+        h.bodies.append(body)
+    for c in spec.connections:
+        i0, i1 = index[c.body0], index[c.body1]
+        p = np.add(c.position, lift)
+        m0 = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=h.bodies[i0], localPosition=list(p - pos[i0])))
+        m1 = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=h.bodies[i1], localPosition=list(p - pos[i1])))
+        obj = mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[m0, m1], stiffness=np.diag(c.stiffness), damping=np.diag(c.damping)))
+        h.connections.append((c, obj))
+    for name, coords in spec.fixed.items():
+        for q in coords:
+            mq = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=h.nodes[index[name]], coordinate=q))
+            mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[ground_coord, mq]))
+    for name in spec.driven:
+        mq = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=h.nodes[index[name]], coordinate=0))
+        h.driven.append(mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[ground_coord, mq], offset=0.0)))
+    # wheels: unilateral normal contact on a relative-translation marker (rail point -> wheel point)
+    h.wheel_x_body = np.array([index[w.body] for w in spec.wheels], dtype=int)
+    h.wheel_offsets = np.array([w.offset for w in spec.wheels], dtype=float)
+    h.wheel_rail_y = pos[h.wheel_x_body, 1] + h.wheel_offsets[:, 1]
+    h.wheel_stiffness = np.array([spec.laws[w.name].normal_stiffness for w in spec.wheels])
+    h.wheel_damping = np.array([spec.laws[w.name].normal_damping for w in spec.wheels])
+    x_w = pos[h.wheel_x_body, 0] + h.wheel_offsets[:, 0]
+    for k, w in enumerate(spec.wheels):
+        rel = mbs.AddMarker(ei.MarkerBodiesRelativeTranslationCoordinate(
+            bodyNumbers=[ground, h.bodies[index[w.body]]], localPosition0=[float(x_w[k]), float(h.wheel_rail_y[k]), rail_height],
+            localPosition1=list(w.offset), axis0=[0, 0, 1]))
+        data = mbs.AddNode(ei.NodeGenericData(initialCoordinates=[0.0], numberOfDataCoordinates=1))
+        contact = mbs.AddObject(ei.ObjectContactCoordinate(
+            markerNumbers=[ground_coord, rel], nodeNumber=data,
+            contactStiffness=float(h.wheel_stiffness[k]), contactDamping=float(h.wheel_damping[k])))
+        h.wheel_rel_markers.append(rel)
+        h.wheel_contacts.append(contact)
+    h.current_body = np.full(len(spec.wheels), ground, dtype=int)
+    # creep connectors, one per wheelset, at the track centre line on the rail top
+    for name in spec.wheelsets:
+        i = index[name]
+        law = spec.wheelset_laws[name]
+        K, D = law.creep_matrices(speed)
+        rail = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=ground, localPosition=[float(pos[i, 0]), float(pos[i, 1]), rail_height]))
+        wheel = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=h.bodies[i], localPosition=[0.0, 0.0, -law.wheel_radius]))
+        obj = mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(markerNumbers=[rail, wheel], stiffness=K, damping=D))
+        h.creep.append((i, obj, rail, law))
+    h.creep_body = np.full(len(spec.wheelsets), ground, dtype=int)
+    return h
+
+
+class ContactUpdater:
+    """The once-per-step vectorised update of the moving contact and the driven bodies."""
+
+    def __init__(self, mbs, span_model, handles: VehicleHandles, motion, rail_height: float, eccentricity: float,
+                 time_step: float):
+        self.mbs, self.h, self.motion, self.dt = mbs, handles, motion, time_step
+        geo = span_model.geometry
+        self.geo, self.length = geo, float(geo.x_ref[-1])
+        self.seg_bodies = np.array(span_model.handles.bodies, dtype=int)
+        self.ground = span_model.handles.ground
+        self.zr, self.ecc = rail_height, eccentricity
+        spec = handles.spec
+        self.x0 = np.array([b.position[0] for b in spec.bodies])
+        self.x_index = np.array([mbs.GetNodeODE2Index(n) for n in handles.nodes], dtype=int)
+        self.ws_index = np.array([c[0] for c in handles.creep], dtype=int)
+        self.last_speed = motion.velocity(0.0)
+        self.assemblies = 0
+        self.camber = np.zeros((self.seg_bodies.size, 3))  # per segment: u_z, phi_x, phi_y under dead load
+
+    def set_camber(self, span_nodes) -> None:
+        """Level the rails at the dead-load equilibrium (a precambered span): the rail points are
+        raised by the span's dead-load deflection at their position, so the train-induced response
+        starts from a level track, as in the moving-force model and in practice."""
+        q = np.asarray(self.mbs.systemData.GetODE2Coordinates())
+        idx = np.array([self.mbs.GetNodeODE2Index(n) for n in span_nodes], dtype=int)
+        self.camber = np.column_stack([q[idx + 2], q[idx + 3], q[idx + 4]])
+
+    def predicted_x(self, t: float) -> np.ndarray:
+        """x of every body's COG at time t (end of the step), from the current state."""
+        q = np.asarray(self.mbs.systemData.GetODE2Coordinates())
+        v = np.asarray(self.mbs.systemData.GetODE2Coordinates_t())
+        t_now = self.mbs.systemData.GetTime()
+        return self.x0 + q[self.x_index] + v[self.x_index] * max(t - t_now, 0.0)
+
+    def rail_place(self, x: np.ndarray, y: np.ndarray):
+        """(Exudyn body, local position (n,3)) of rail points at global x, y (track frame)."""
+        on = (x > 0.0) & (x < self.length)
+        seg = self.geo.segment_of(np.clip(x, 0.0, self.length))
+        body = np.where(on, self.seg_bodies[seg], self.ground)
+        lx = np.where(on, x - self.geo.x_ref[seg], x)
+        ly = y + np.where(on, self.ecc, 0.0)
+        uz, px, py = self.camber[seg].T
+        dz = np.where(on, -(uz + px * ly - py * lx), 0.0)   # z of (phi x r) + u_z, small rotations
+        local = np.column_stack([lx, ly, self.zr + dz])
+        return body, local
+
+    def __call__(self, mbs, t):
+        self.update(t)
+        return True
+
+    def update(self, t: float) -> None:
+        mbs, h = self.mbs, self.h
+        s = float(self.motion.position(t) - self.motion.position(0.0))
+        for obj in h.driven:
+            mbs.SetObjectParameter(obj, "offset", s)
+        xb = self.predicted_x(t)
+        changed = False
+        xw = xb[h.wheel_x_body] + h.wheel_offsets[:, 0]
+        body, local = self.rail_place(xw, h.wheel_rail_y)
+        for k in range(xw.size):
+            if body[k] != h.current_body[k]:
+                mbs.SetMarkerParameter(h.wheel_rel_markers[k], "bodyNumbers", [int(body[k]), int(h.bodies[h.wheel_x_body[k]])])
+                h.current_body[k] = body[k]
+                changed = True
+            mbs.SetMarkerParameter(h.wheel_rel_markers[k], "localPosition0", local[k].tolist())
+        if h.creep:
+            xs = xb[self.ws_index]
+            body, local = self.rail_place(xs, np.zeros(xs.size))
+            for k, (_, _, rail, _) in enumerate(h.creep):
+                if body[k] != h.creep_body[k]:
+                    mbs.SetMarkerParameter(rail, "bodyNumber", int(body[k]))
+                    h.creep_body[k] = body[k]
+                    changed = True
+                mbs.SetMarkerParameter(rail, "localPosition", local[k].tolist())
+            v = float(self.motion.velocity(t))
+            if abs(v - self.last_speed) > 0.01 * max(abs(self.last_speed), 1.0):
+                for _, obj, _, law in h.creep:
+                    mbs.SetObjectParameter(obj, "damping", law.creep_matrices(v)[1])
+                self.last_speed = v
+        if changed:
+            mbs.AssembleLTGLists()
+            self.assemblies += 1

@@ -46,6 +46,19 @@ def sprung_mass_spec(train: dict, start_position: float) -> VehicleSpec:
     return spec
 
 
+def wheelset_spec(train: dict, start_position: float) -> VehicleSpec:
+    """A single free wheelset of wagon preset ``wagon`` (the Klingel verification vehicle):
+    x follows the speed profile, spin held, everything else free on its two wheel contacts."""
+    full = wagon_spec(train["wagon"], "w01")
+    ws = next(b for b in full.bodies if b.name == "w01.ws1")
+    x0 = ws.position[0]
+    spec = VehicleSpec(bodies=[ws], wheels=[w for w in full.wheels if w.body == ws.name],
+                       wheelsets=[ws.name], fixed={ws.name: (4,)}, driven=[ws.name])
+    spec.laws = {w.name: full.laws[w.name] for w in spec.wheels}
+    spec.wheelset_laws = {ws.name: full.wheelset_laws[ws.name]}
+    return spec.shifted(dx=start_position - x0)
+
+
 def freight_train_spec(train: dict, start_position: float) -> tuple[VehicleSpec, list]:
     """``wagons`` wagons of preset ``wagon`` coupled in a row, first axle at start_position.
 

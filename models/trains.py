@@ -35,7 +35,11 @@ def resolve_axles(train: dict) -> None:
         raise ConfigError(missing, None, "given together with "
                           + ("train.axle_positions" if loads is None else "train.axle_loads"))
     if pos is None:
-        if train["kind"] == "sprung-mass":
+        if train["kind"] == "wheelset":
+            x = np.zeros(1)
+            p = np.array([presets.wagon_preset(train["wagon"])["bogie"]["wheelset_mass"] * G_STANDARD])
+            train["name"] = train["name"] or f"wheelset of {train['wagon']}"
+        elif train["kind"] == "sprung-mass":
             x, p = np.zeros(1), np.array([(train["mass"] + train["wheel_mass"]) * G_STANDARD])
             train["name"] = train["name"] or "sprung mass"
         elif train["kind"] == "hslm":

@@ -82,7 +82,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
     ]},
     "train": {k.name: k for k in [
         _k("kind", "choice", "moving-forces", doc="train idealisation",
-           choices=("moving-forces", "hslm", "sprung-mass", "freight")),
+           choices=("moving-forces", "hslm", "sprung-mass", "freight", "wheelset")),
         _k("name", "str", "", doc="label; for kind='hslm' the HSLM train A1..A10"),
         _k("axle_positions", "floats", None, "m", "axle positions behind the first axle (first = 0, ascending)", 0.0, 1e5),
         _k("axle_loads", "floats", None, "N", "axle loads (one per axle)", 0.0, 2e6, True),
@@ -93,11 +93,16 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("damping", "float", 0.0, "N s m-1", "suspension damping (kind = 'sprung-mass')", 0.0, 1e9),
         _k("wheel_mass", "float", 0.0, "kg", "unsprung wheel mass, 0 = massless wheel (kind = 'sprung-mass')", 0.0, 1e5),
         _k("contact_stiffness", "float", 2.0e9, "N m-1", "wheel-rail contact stiffness when wheel_mass > 0", 0.0, 1e12, True),
+        _k("initial_lateral_shift", "float", 0.0, "m", "initial lateral displacement of the wheelset (kind = 'wheelset')", -0.02, 0.02),
+    ]},
+    "track": {k.name: k for k in [
+        _k("profile_x", "floats", None, "m", "x of the vertical rail profile points (ascending, global)", -1e5, 1e5),
+        _k("profile_z", "floats", None, "m", "vertical rail profile (irregularity) at profile_x, up positive", -0.1, 0.1),
     ]},
     "motion": {k.name: k for k in [
         _k("speed", "speed", 80 / 3.6, "m s-1", "initial speed of the train", 0.0, 150.0, True),
         _k("acceleration", "float", 0.0, "m s-2", "constant acceleration, negative = braking", -20.0, 20.0),
-        _k("start_position", "float", 0.0, "m", "x of the first axle at t = 0 (0 = entering the span)", -1e4, 0.0),
+        _k("start_position", "float", 0.0, "m", "x of the first axle at t = 0 (0 = entering the span)", -1e4, 1e4),
     ]},
     "solver": {k.name: k for k in [
         _k("time_step", "float", 1.0e-3, "s", "integration time step", 1.0e-6, 1.0e-2),
@@ -244,8 +249,21 @@ def resolve(raw: dict) -> dict:
             out[name] = _convert(section, key, value) if value is not None else None
         resolved[section] = out
     trains.resolve_axles(resolved["train"])  # fills axle_positions/axle_loads, checks consistency
+    _check_profile(resolved["track"])
     _cross_checks(resolved)
     return resolved
+
+
+def _check_profile(track: dict) -> None:
+    x, z = track["profile_x"], track["profile_z"]
+    if (x is None) != (z is None):
+        raise ConfigError("track.profile_z" if z is None else "track.profile_x", None,
+                          "given together with " + ("track.profile_x" if z is None else "track.profile_z"))
+    if x is not None:
+        if len(x) != len(z) or len(x) < 2:
+            raise ConfigError("track.profile_z", f"{len(z)} values", f"one height per profile_x point ({len(x)}), at least 2")
+        if any(b <= a for a, b in zip(x, x[1:])):
+            raise ConfigError("track.profile_x", x, "strictly ascending positions")
 
 
 def _cross_checks(cfg: dict) -> None:

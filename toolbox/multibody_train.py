@@ -9,7 +9,7 @@ import numpy as np
 
 from bridgetrain import exudyn_adapter as xa
 from bridgetrain.errors import ConfigError
-from bridgetrain.models.train_builder import freight_train_spec, sprung_mass_spec
+from bridgetrain.models.train_builder import freight_train_spec, sprung_mass_spec, wheelset_spec
 from bridgetrain.result import Series
 from bridgetrain.vehicle_assembly import ContactUpdater, add_vehicle
 
@@ -22,6 +22,8 @@ def vehicle_spec(case):
     tr, start = case.config["train"], case.config["motion"]["start_position"]
     if tr["kind"] == "sprung-mass":
         return sprung_mass_spec(tr, start), []
+    if tr["kind"] == "wheelset":
+        return wheelset_spec(tr, start), []
     return freight_train_spec(tr, start)
 
 
@@ -44,6 +46,22 @@ def check_vehicle(case, spec) -> None:
                               f"wheel-rail contact of {w.body} (f_contact = {f:.3g} Hz)")
 
 
+def span_dead_load_shape(case):
+    """(camber (N, 3): u_z, phi_x, phi_y per segment; normals (N, 3)) of the span alone under
+    its own weight, from a separate static solution of the span model."""
+    from bridgetrain.simulation import build_span_model
+
+    model = build_span_model(case)
+    mbs = model.mbs
+    mbs.Assemble()
+    xa.solve_static(mbs)
+    q = np.asarray(mbs.systemData.GetODE2Coordinates())
+    idx = np.array([mbs.GetNodeODE2Index(n) for n in model.handles.nodes], dtype=int)
+    normals = np.array([np.asarray(mbs.GetNodeOutput(n, xa.OVT.RotationMatrix)).reshape(3, 3)[2]
+                        for n in model.handles.nodes])
+    return np.column_stack([q[idx + 2], q[idx + 3], q[idx + 4]]), normals
+
+
 class MultibodyTrain:
     def __init__(self, case, span_model):
         self.case, self.span = case, span_model
@@ -53,7 +71,8 @@ class MultibodyTrain:
         b = case.config["bridge"]
         self.rail_height, self.ecc = b["rail_height"], b["track_eccentricity"]
         g = case.config["solver"]["gravity"]
-        self.h = add_vehicle(self.mbs, span_model, self.spec, self.rail_height, g, case.speed)
+        self.h = add_vehicle(self.mbs, span_model, self.spec, self.rail_height, g, case.speed,
+                             profile=case.config["track"]["profile_x"] is not None)
         out = case.config["solver"]["output_step"]
         self.output_step = out if out > 0 else (FREIGHT_OUTPUT_STEP if case.config["train"]["kind"] == "freight" else 0.0)
         self.progress = None
@@ -69,12 +88,13 @@ class MultibodyTrain:
         self.s_creep = [xa.object_sensor(mbs, o, OVT.ForceLocal) for _, o, _, _ in h.creep]
 
     def after_assemble(self):
+        track = self.case.config["track"]
         self.updater = ContactUpdater(self.mbs, self.span, self.h, self.case.motion, self.rail_height, self.ecc,
-                                      self.case.config["solver"]["time_step"])
+                                      self.case.config["solver"]["time_step"], track["profile_x"], track["profile_z"])
+        self.updater.set_camber(*span_dead_load_shape(self.case))
         self.updater.update(0.0)
 
     def record_static(self):
-        self.updater.set_camber(self.span.handles.nodes)
         self.static = {s: np.atleast_1d(xa.sensor_value(self.mbs, s)) for s in sum(self.s_body.values(), []) + self.s_gap}
 
     def prepare_dynamic(self, progress):
@@ -85,6 +105,11 @@ class MultibodyTrain:
         v = np.asarray(sd.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial)).copy()
         v[self.updater.x_index] = self.case.motion.velocity(0.0)
         sd.SetODE2Coordinates_t(v.tolist(), configuration=exu.ConfigurationType.Initial)
+        shift = self.case.config["train"]["initial_lateral_shift"]
+        if shift and self.case.config["train"]["kind"] == "wheelset":
+            q = np.asarray(sd.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial)).copy()
+            q[self.updater.x_index + 1] += shift
+            sd.SetODE2Coordinates(q.tolist(), configuration=exu.ConfigurationType.Initial)
 
     def __call__(self, mbs, t):
         self.updater.update(t)

@@ -179,7 +179,7 @@ def _simulate(case: Case, result: Result, progress) -> None:
 
 
 def _train_model(case: Case, model: SpanModel):
-    if case.config["train"]["kind"] in ("sprung-mass", "freight"):
+    if case.config["train"]["kind"] in ("sprung-mass", "freight", "wheelset"):
         from bridgetrain.multibody_train import MultibodyTrain
         return MultibodyTrain(case, model)
     return _MovingForceTrain(case, model)

@@ -43,10 +43,12 @@ class VehicleHandles:
     wheel_damping: np.ndarray = None
     creep: list = field(default_factory=list)         # (wheelset body index, connector, rail marker, law)
     current_body: np.ndarray = None                   # Exudyn body each rail marker sits on (wheels)
+    damping_loads: list = field(default_factory=list) # per wheel: load for the convective damping term (or None)
     creep_body: np.ndarray = None
 
 
-def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed: float) -> VehicleHandles:
+def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed: float,
+                profile: bool = False) -> VehicleHandles:
     """Add bodies, connections, constraints and contact items of ``spec`` to the system."""
     h = VehicleHandles(spec)
     ground = span_model.handles.ground
@@ -95,6 +97,11 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
             contactStiffness=float(h.wheel_stiffness[k]), contactDamping=float(h.wheel_damping[k])))
         h.wheel_rel_markers.append(rel)
         h.wheel_contacts.append(contact)
+        load = None
+        if h.wheel_damping[k] > 0:
+            mw = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=h.bodies[index[w.body]], localPosition=list(w.offset)))
+            load = mbs.AddLoad(ei.LoadForceVector(markerNumber=mw, loadVector=[0, 0, 0]))
+        h.damping_loads.append(load)
     h.current_body = np.full(len(spec.wheels), ground, dtype=int)
     # creep connectors, one per wheelset, at the track centre line on the rail top
     for name in spec.wheelsets:
@@ -113,7 +120,7 @@ class ContactUpdater:
     """The once-per-step vectorised update of the moving contact and the driven bodies."""
 
     def __init__(self, mbs, span_model, handles: VehicleHandles, motion, rail_height: float, eccentricity: float,
-                 time_step: float):
+                 time_step: float, profile_x=None, profile_z=None):
         self.mbs, self.h, self.motion, self.dt = mbs, handles, motion, time_step
         geo = span_model.geometry
         self.geo, self.length = geo, float(geo.x_ref[-1])
@@ -123,18 +130,32 @@ class ContactUpdater:
         spec = handles.spec
         self.x0 = np.array([b.position[0] for b in spec.bodies])
         self.x_index = np.array([mbs.GetNodeODE2Index(n) for n in handles.nodes], dtype=int)
+        self.seg_index = np.array([mbs.GetNodeODE2Index(n) for n in span_model.handles.nodes], dtype=int)
         self.ws_index = np.array([c[0] for c in handles.creep], dtype=int)
         self.last_speed = motion.velocity(0.0)
         self.assemblies = 0
         self.camber = np.zeros((self.seg_bodies.size, 3))  # per segment: u_z, phi_x, phi_y under dead load
+        self.normals = None
+        self.span_model = span_model
+        self.profile = None
+        if profile_x is not None:
+            px, pz = np.asarray(profile_x, float), np.asarray(profile_z, float)
+            self.profile = (px, pz, np.diff(pz) / np.diff(px))  # slope of each linear piece
+        self.profile_loaded = np.zeros(self.seg_bodies.size, dtype=bool)
 
-    def set_camber(self, span_nodes) -> None:
-        """Level the rails at the dead-load equilibrium (a precambered span): the rail points are
-        raised by the span's dead-load deflection at their position, so the train-induced response
-        starts from a level track, as in the moving-force model and in practice."""
-        q = np.asarray(self.mbs.systemData.GetODE2Coordinates())
-        idx = np.array([self.mbs.GetNodeODE2Index(n) for n in span_nodes], dtype=int)
-        self.camber = np.column_stack([q[idx + 2], q[idx + 3], q[idx + 4]])
+    def set_camber(self, camber: np.ndarray, normals: np.ndarray) -> None:
+        """Level the rails at the span's dead-load equilibrium (a precambered span): rail points
+        are raised by the span's own-weight deflection at their position, so the train-induced
+        response starts from a level track, as in the moving-force model and in practice.
+        ``camber`` (N, 3): u_z, phi_x, phi_y of each segment under its own weight; ``normals``
+        (N, 3): the vertical at that state in segment axes, used as the contact normal, so that
+        the relative rate along it holds the convective term x' dz/dx of the train-induced
+        deflection and none of the cambered-out dead-load slope."""
+        self.camber = np.asarray(camber, dtype=float)
+        self.normals = {int(b): list(map(float, n)) for b, n in zip(self.seg_bodies, normals)}
+        self.normals[int(self.ground)] = [0.0, 0.0, 1.0]
+        for k, rel in enumerate(self.h.wheel_rel_markers):
+            self.mbs.SetMarkerParameter(rel, "axis0", self.normals[int(self.h.current_body[k])])
 
     def predicted_x(self, t: float) -> np.ndarray:
         """x of every body's COG at time t (end of the step), from the current state."""
@@ -152,8 +173,50 @@ class ContactUpdater:
         ly = y + np.where(on, self.ecc, 0.0)
         uz, px, py = self.camber[seg].T
         dz = np.where(on, -(uz + px * ly - py * lx), 0.0)   # z of (phi x r) + u_z, small rotations
+        if self.profile is not None:
+            dz = dz + np.interp(x, self.profile[0], self.profile[1])
         local = np.column_stack([lx, ly, self.zr + dz])
         return body, local
+
+    def rail_slope(self, xw: np.ndarray) -> np.ndarray:
+        """Slope dz/dx [-] of the rail profile under each wheel (derivative of its linear
+        interpolation). The deck's own train-induced slope needs no term here: the contact normal
+        turns with the segment, so Exudyn's relative rate already holds x' times that slope."""
+        slope = np.zeros(xw.size)
+        if self.profile is not None:
+            px, _, slopes = self.profile
+            piece = np.searchsorted(px, xw, side="right") - 1
+            inside = (piece >= 0) & (piece < slopes.size)
+            slope = np.where(inside, slopes[np.clip(piece, 0, slopes.size - 1)], 0.0)
+        return slope
+
+    def convective_damping_loads(self, xw: np.ndarray, vw: np.ndarray) -> None:
+        """Contact damping acts on the rate of penetration, whose rail part at a moving contact
+        point is dz_rail/dt = (local rate) + x' dz_rail/dx. The moving rail marker carries no rate
+        of the rail profile h(x), so c_n x' h'(x) is applied here as a force pair: up on the wheel,
+        down on the segment under it (as the statically equivalent force and moment at its
+        reference point)."""
+        mbs, h = self.mbs, self.h
+        in_contact = np.array([mbs.GetObjectOutput(c, xa.OVT.Distance) < 0 for c in h.wheel_contacts])
+        f = np.where(in_contact, h.wheel_damping * self.rail_slope(xw) * vw, 0.0)
+        for k, load in enumerate(h.damping_loads):
+            if load is not None:
+                mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, float(f[k])])
+        on = (xw > 0.0) & (xw < self.length) & (f != 0.0)
+        n = self.seg_bodies.size
+        forces, moments = np.zeros((n, 3)), np.zeros((n, 3))
+        if np.any(on):
+            seg = self.geo.segment_of(xw[on])
+            dx, y = xw[on] - self.geo.x_ref[seg], h.wheel_rail_y[on] + self.ecc
+            np.add.at(forces[:, 2], seg, -f[on])
+            np.add.at(moments[:, 0], seg, -f[on] * y)
+            np.add.at(moments[:, 1], seg, f[on] * dx)
+        sh = self.span_model.handles
+        active = forces[:, 2] != 0.0
+        for i in np.flatnonzero(active | self.profile_loaded):
+            mbs.SetLoadParameter(sh.force_loads[i], "loadVector", forces[i].tolist())
+            mbs.SetLoadParameter(sh.torque_loads[i], "loadVector", moments[i].tolist())
+        self.profile_loaded = active
 
     def __call__(self, mbs, t):
         self.update(t)
@@ -171,6 +234,8 @@ class ContactUpdater:
         for k in range(xw.size):
             if body[k] != h.current_body[k]:
                 mbs.SetMarkerParameter(h.wheel_rel_markers[k], "bodyNumbers", [int(body[k]), int(h.bodies[h.wheel_x_body[k]])])
+                if self.normals is not None:
+                    mbs.SetMarkerParameter(h.wheel_rel_markers[k], "axis0", self.normals[int(body[k])])
                 h.current_body[k] = body[k]
                 changed = True
             mbs.SetMarkerParameter(h.wheel_rel_markers[k], "localPosition0", local[k].tolist())
@@ -188,6 +253,9 @@ class ContactUpdater:
                 for _, obj, _, law in h.creep:
                     mbs.SetObjectParameter(obj, "damping", law.creep_matrices(v)[1])
                 self.last_speed = v
+        if self.profile is not None and any(load is not None for load in h.damping_loads):
+            v = np.asarray(self.mbs.systemData.GetODE2Coordinates_t())
+            self.convective_damping_loads(xw, v[self.x_index][h.wheel_x_body])
         if changed:
             mbs.AssembleLTGLists()
             self.assemblies += 1

@@ -1,0 +1,48 @@
+"""Static equilibrium of the freight wagon model, on rigid ground and on the span.
+
+Wheel loads sum to the train's weight (the issue asks 0.1 %; the static solution is exact to
+solver tolerance, asserted 1e-6), each wheel of the symmetric loaded wagon carries 1/8 of it
+(1e-6), and on the span the vertical bearing reactions under dead load equal the span's weight
+plus the wheel loads on the span (action = reaction through the moving contacts, 1e-6).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import bridgetrain as bt
+
+G = 9.81
+
+
+def _static(start, wagons=1, wagon="12-132-loaded"):
+    case = bt.Case.from_dict({"train": {"kind": "freight", "wagons": wagons, "wagon": wagon},
+                              "motion": {"start_position": start, "speed": 1.0},
+                              "solver": {"end_time": 0.004, "output_step": 0.002}})
+    r = bt.run(case)
+    assert r.ok, r.message
+    return case, r
+
+
+@pytest.mark.parametrize("wagon,mass", [("12-132-loaded", 93.5e3), ("12-132-empty", 24.0e3)])
+def test_wheel_loads_on_rigid_ground(wagon, mass):
+    case, r = _static(-50.0, wagons=2, wagon=wagon)
+    q = r["train/wheels/static_normal_force"]
+    assert q.size == 16
+    assert q.sum() == pytest.approx(2 * mass * G, rel=1e-6)
+    np.testing.assert_allclose(q, mass * G / 8, rtol=1e-6)
+
+
+def test_wheel_loads_and_reactions_on_the_span():
+    case, r = _static(20.0)  # first axle 20 m into the 33.6 m span: the whole wagon is on it
+    q = r["train/wheels/static_normal_force"]
+    assert q.sum() == pytest.approx(93.5e3 * G, rel=1e-6)
+    p = case.span
+    dead = r["bridge/supports/dead_load_force"][:, 2].sum()
+    assert dead == pytest.approx(p.mass_per_length * p.length * G + q.sum(), rel=1e-6)
+    # the front bogie is nearer the B end: B carries more than A, by the lever rule
+    reac = r["bridge/supports/dead_load_force"][:, 2]
+    x_axles = 20.0 - case.axle_positions[:4]
+    share_b = (x_axles / p.length).mean()
+    span_w = p.mass_per_length * p.length * G
+    assert reac[[3, 4]].sum() == pytest.approx(span_w / 2 + q.sum() * share_b, rel=1e-4)

@@ -51,7 +51,16 @@ def span_meta(name: str) -> dict:
 
 
 def wagon_preset(name: str) -> dict:
-    """The full parameter set of wagon preset ``name`` (ConfigError with suggestions if unknown)."""
+    """The full parameter set of wagon preset ``name`` (ConfigError with suggestions if unknown).
+
+    A name ending in ``.toml`` is read as a user parameter file of the same layout as the
+    shipped presets (models/data/wagons/*.toml)."""
+    if name.endswith(".toml"):
+        from pathlib import Path
+        try:
+            return tomllib.loads(Path(name).read_text(encoding="utf-8"))
+        except (OSError, tomllib.TOMLDecodeError) as exc:
+            raise ConfigError("train.wagon", name, "a readable wagon parameter file (TOML)", str(exc)) from None
     if name not in wagon_names():
         raise ConfigError("train.wagon", name, "a wagon preset", closest(name, wagon_names()))
     return _load("wagons", name)

@@ -105,7 +105,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("start_position", "float", 0.0, "m", "x of the first axle at t = 0 (0 = entering the span)", -1e4, 1e4),
     ]},
     "solver": {k.name: k for k in [
-        _k("time_step", "float", 1.0e-3, "s", "integration time step", 1.0e-6, 1.0e-2),
+        _k("time_step", "float", None, "s", "integration time step; default 1e-3 s for moving forces, "
+           "5e-4 s for multibody trains (deck accelerations within ~2 %, bench/)", 1.0e-6, 1.0e-2),
         _k("end_time", "float", 0.0, "s", "simulated time, 0 = until the last axle has left plus after_time", 0.0, 3600.0),
         _k("after_time", "float", 0.5, "s", "free vibration after the last axle has left", 0.0, 600.0),
         _k("spectral_radius", "float", 0.6, "-", "generalized-alpha spectral radius at infinite frequency", 0.0, 1.0),
@@ -113,6 +114,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("gravity", "float", 9.81, "m s-2", "gravitational acceleration (dead load)", 0.0, 100.0),
     ]},
 }
+
+
+MULTIBODY_KINDS = ("sprung-mass", "freight", "wheelset")
 
 
 def _convert(section: str, key: Key, value):
@@ -249,8 +253,14 @@ def resolve(raw: dict) -> dict:
             out[name] = _convert(section, key, value) if value is not None else None
         resolved[section] = out
     trains.resolve_axles(resolved["train"])  # fills axle_positions/axle_loads, checks consistency
+    if resolved["solver"]["time_step"] is None:
+        multibody = resolved["train"]["kind"] in MULTIBODY_KINDS
+        resolved["solver"]["time_step"] = 5.0e-4 if multibody else 1.0e-3
     _check_profile(resolved["track"])
     _cross_checks(resolved)
+    if resolved["train"]["kind"] in MULTIBODY_KINDS:
+        from bridgetrain.multibody_train import check_vehicle, vehicle_spec
+        check_vehicle(resolved, vehicle_spec(resolved)[0])
     return resolved
 
 

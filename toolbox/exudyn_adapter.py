@@ -52,7 +52,7 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
     ti.generalizedAlpha.spectralRadius = float(spectral_radius)
     ti.generalizedAlpha.computeInitialAccelerations = True
     ti.newton.useModifiedNewton = True
-    ti.newton.relativeTolerance = 1e-8
+    ti.newton.relativeTolerance = 1e-6  # measured: deck and wheel peaks change < 1e-5 vs 1e-8, 30 % faster
     ti.newton.absoluteTolerance = 1e-2  # N; round-off floor of the span system is ~1e-3 N
     ti.adaptiveStep = False
     ti.discontinuous.useRecommendedStepSize = False
@@ -75,6 +75,17 @@ def solve_dynamic(mbs, settings) -> None:
         raise SolverError(f"dynamic solver failed: {exc}", mbs.systemData.GetTime()) from None
     if not ok:
         raise SolverError("dynamic solver did not converge", mbs.systemData.GetTime())
+
+
+def solver_statistics(mbs) -> dict:
+    """Steps, Newton iterations, Jacobian updates and discontinuous iterations of the last run."""
+    solver = mbs.sys.get("dynamicSolver") if hasattr(mbs, "sys") else None
+    if solver is None:
+        return {}
+    it = solver.it
+    return {"steps": int(it.currentStepIndex), "newton_iterations": int(it.newtonStepsCount),
+            "jacobian_updates": int(it.newtonJacobiCount),
+            "discontinuous_iterations": int(it.discontinuousIterationsCount)}
 
 
 def body_sensor(mbs, body: int, local, variable) -> int:

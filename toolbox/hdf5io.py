@@ -74,6 +74,8 @@ class ResultsWriter:
         g = self.file["runs"].create_group(result.name)
         g.attrs.update(status=result.status, message=result.message, wall_time=result.wall_time,
                        time_reached=result.time_reached, speed=result.speed)
+        for key, value in result.solver_stats.items():
+            g.attrs[f"solver_{key}"] = value
         g.create_dataset("config", data=result.config_toml, dtype=_STR)
         time = None
         if "time" in result.datasets:

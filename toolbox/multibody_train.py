@@ -17,9 +17,9 @@ FREIGHT_OUTPUT_STEP = 2e-3   # s, default sampling of freight-train runs (500 Hz
 MAX_STATIC_WHEEL_LOAD = 250e3  # N, upper end of the linear contact law's calibration (Hertz/Kalker tables)
 
 
-def vehicle_spec(case):
-    """(VehicleSpec, coupler names) of the case's train."""
-    tr, start = case.config["train"], case.config["motion"]["start_position"]
+def vehicle_spec(config: dict):
+    """(VehicleSpec, coupler names) of a resolved configuration's train."""
+    tr, start = config["train"], config["motion"]["start_position"]
     if tr["kind"] == "sprung-mass":
         return sprung_mass_spec(tr, start), []
     if tr["kind"] == "wheelset":
@@ -27,16 +27,16 @@ def vehicle_spec(case):
     return freight_train_spec(tr, start)
 
 
-def check_vehicle(case, spec) -> None:
-    """Bad input found before solving: wheel loads outside the contact law's range, a time step
-    too large for the stiffest wheel-rail contact."""
-    h = case.config["solver"]["time_step"]
+def check_vehicle(config: dict, spec) -> None:
+    """Bad input found before solving (called while the configuration is validated): wheel
+    loads outside the contact law's range, a time step too large for the wheel-rail contact."""
+    h = config["solver"]["time_step"]
     masses = {b.name: b.mass for b in spec.bodies}
     for w in spec.wheels:
         law = spec.laws[w.name]
         q0 = getattr(law, "static_wheel_load", None)
         if q0 is not None and not 5e3 <= q0 <= MAX_STATIC_WHEEL_LOAD:
-            raise ConfigError("train.wagon", case.config["train"]["wagon"],
+            raise ConfigError("train.wagon", config["train"]["wagon"],
                               f"static wheel loads of 5 .. {MAX_STATIC_WHEEL_LOAD / 1e3:g} kN for the linear contact law "
                               f"(this vehicle: {q0 / 1e3:.1f} kN)")
         n_wheels = sum(1 for v in spec.wheels if v.body == w.body)
@@ -66,8 +66,7 @@ class MultibodyTrain:
     def __init__(self, case, span_model):
         self.case, self.span = case, span_model
         self.mbs = span_model.mbs
-        self.spec, self.coupler_names = vehicle_spec(case)
-        check_vehicle(case, self.spec)
+        self.spec, self.coupler_names = vehicle_spec(case.config)
         b = case.config["bridge"]
         self.rail_height, self.ecc = b["rail_height"], b["track_eccentricity"]
         g = case.config["solver"]["gravity"]

@@ -37,6 +37,7 @@ class Result:
     time_reached: float = 0.0
     datasets: dict = field(default_factory=dict)
     summary: dict = field(default_factory=dict)
+    solver_stats: dict = field(default_factory=dict)  # steps, newton_iterations, jacobian_updates, ...
 
     def __getitem__(self, path: str) -> np.ndarray:
         return self.datasets[path].data

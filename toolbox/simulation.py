@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bridgetrain import config as cfg
 from bridgetrain import exudyn_adapter as xa
 from bridgetrain.case import Case
 from bridgetrain.errors import SolverError
@@ -132,7 +133,11 @@ def _simulate(case: Case, result: Result, progress) -> None:
     train.prepare_dynamic(progress)
     mbs.SetPreStepUserFunction(train)
     end_time = case.end_time()
-    xa.solve_dynamic(mbs, xa.dynamic_settings(end_time, s["time_step"], s["spectral_radius"], train.output_step))
+    solve_start = _time.perf_counter()
+    try:
+        xa.solve_dynamic(mbs, xa.dynamic_settings(end_time, s["time_step"], s["spectral_radius"], train.output_step))
+    finally:
+        result.solver_stats = {**xa.solver_statistics(mbs), "solve_time": _time.perf_counter() - solve_start}
     result.time_reached = end_time
 
     def hist(sensor, subtract=True):
@@ -179,7 +184,7 @@ def _simulate(case: Case, result: Result, progress) -> None:
 
 
 def _train_model(case: Case, model: SpanModel):
-    if case.config["train"]["kind"] in ("sprung-mass", "freight", "wheelset"):
+    if case.config["train"]["kind"] in cfg.MULTIBODY_KINDS:
         from bridgetrain.multibody_train import MultibodyTrain
         return MultibodyTrain(case, model)
     return _MovingForceTrain(case, model)

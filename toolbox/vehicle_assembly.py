@@ -51,7 +51,7 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
                 profile: bool = False) -> VehicleHandles:
     """Add bodies, connections, constraints and contact items of ``spec`` to the system."""
     h = VehicleHandles(spec)
-    ground = span_model.handles.ground
+    ground = int(span_model.handles.ground)
     ground_node = mbs.AddNode(ei.NodePointGround())
     ground_coord = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
     lift = np.array([0.0, 0.0, rail_height])
@@ -125,7 +125,7 @@ class ContactUpdater:
         geo = span_model.geometry
         self.geo, self.length = geo, float(geo.x_ref[-1])
         self.seg_bodies = np.array(span_model.handles.bodies, dtype=int)
-        self.ground = span_model.handles.ground
+        self.ground = int(span_model.handles.ground)
         self.zr, self.ecc = rail_height, eccentricity
         spec = handles.spec
         self.x0 = np.array([b.position[0] for b in spec.bodies])
@@ -231,7 +231,10 @@ class ContactUpdater:
         changed = False
         xw = xb[h.wheel_x_body] + h.wheel_offsets[:, 0]
         body, local = self.rail_place(xw, h.wheel_rail_y)
-        for k in range(xw.size):
+        # on level rigid ground the rail point's x does not enter the gap or the creep terms:
+        # only markers on the span (or on a rail profile) move, plus those changing body
+        moving = (body != self.ground) | (body != h.current_body) | (self.profile is not None)
+        for k in np.flatnonzero(moving):
             if body[k] != h.current_body[k]:
                 mbs.SetMarkerParameter(h.wheel_rel_markers[k], "bodyNumbers", [int(body[k]), int(h.bodies[h.wheel_x_body[k]])])
                 if self.normals is not None:
@@ -242,7 +245,9 @@ class ContactUpdater:
         if h.creep:
             xs = xb[self.ws_index]
             body, local = self.rail_place(xs, np.zeros(xs.size))
-            for k, (_, _, rail, _) in enumerate(h.creep):
+            moving = (body != self.ground) | (body != h.creep_body)
+            for k in np.flatnonzero(moving):
+                rail = h.creep[k][2]
                 if body[k] != h.creep_body[k]:
                     mbs.SetMarkerParameter(rail, "bodyNumber", int(body[k]))
                     h.creep_body[k] = body[k]

@@ -87,3 +87,28 @@ def test_end_time_covers_the_crossing():
     assert case.end_time() == pytest.approx((L + last) / case.speed + 0.5)
     braking = case.with_changes({"motion.acceleration": -1.0, "motion.speed": 5.0})
     assert braking.end_time() == pytest.approx(5.0 + 0.5)  # stops after 12.5 m at t = 5 s
+
+
+@pytest.mark.parametrize("raw,key,fragment", [
+    ({"train": {"kind": "freight", "wagon": "12-123-loaded"}}, "train.wagon", "did you mean '12-132-loaded'"),
+    ({"train": {"kind": "freight", "wagons": 0}}, "train.wagons", ">= 1"),
+    ({"train": {"kind": "sprung-mass", "mass": -5.0}}, "train.mass", "> 0"),
+    ({"track": {"profile_x": [0.0, 1.0], "profile_z": [0.0]}}, "track.profile_z", "one height per"),
+    ({"track": {"profile_x": [0.0, 1.0]}}, "track.profile_z", "given together"),
+])
+def test_bad_train_input(raw, key, fragment):
+    with pytest.raises(ConfigError) as err:
+        bt.Case.from_dict(raw)
+    assert str(err.value).startswith(key) and fragment in str(err.value), str(err.value)
+
+
+def test_multibody_checks_before_solving(tmp_path):
+    from importlib import resources
+    import re
+    with pytest.raises(ConfigError, match=r"solver.time_step.*1/\(8 f_contact\)"):
+        bt.Case.from_dict({"train": {"kind": "freight", "wagons": 1}, "solver": {"time_step": 2e-3}})
+    text = resources.files("bridgetrain.models").joinpath("data", "wagons", "12-132-loaded.toml").read_text()
+    heavy = tmp_path / "heavy.toml"
+    heavy.write_text(re.sub(r"^gross_mass = .*$", "gross_mass = 260e3", text, flags=re.M))
+    with pytest.raises(ConfigError, match="static wheel loads of 5 .. 250 kN"):
+        bt.Case.from_dict({"train": {"kind": "freight", "wagons": 1, "wagon": str(heavy)}})

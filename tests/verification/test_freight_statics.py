@@ -46,3 +46,36 @@ def test_wheel_loads_and_reactions_on_the_span():
     share_b = (x_axles / p.length).mean()
     span_w = p.mass_per_length * p.length * G
     assert reac[[3, 4]].sum() == pytest.approx(span_w / 2 + q.sum() * share_b, rel=1e-4)
+
+
+def test_action_equals_reaction_through_the_moving_contacts():
+    """A wagon crossing the span: at every output time the span's vertical equilibrium holds,
+    bearing reactions - wheel loads on the span = sum of segment mass x vertical acceleration
+    (undamped span: the Rayleigh mass-proportional dampers would carry load to ground). This
+    checks that each contact force acts on the wheel and, reversed, on the segment under it.
+    Tolerance 1 % of one axle load (segment accelerations are taken at the reference points)."""
+    from bridgetrain.models.span import span_geometry
+
+    case = bt.Case.from_dict({"train": {"kind": "freight", "wagons": 1},
+                              "motion": {"speed": 10.0, "start_position": -1.0},
+                              "bridge": {"damping_ratio": 0.0},
+                              "solver": {"end_time": 5.0, "output_step": 0.005}})
+    r = bt.run(case)
+    assert r.ok, r.message
+    p = case.span
+    masses = span_geometry(p).masses
+    reactions = r["bridge/supports/force"][:, :, 2].sum(axis=1)
+    inertia = (r["bridge/segments/acceleration"][:, :, 2] * masses[None, :]).sum(axis=1)
+    x0 = -1.0 - np.array([0.0, 1.85, 8.65, 10.5])
+    x_ws = x0[None, :] + (r["train/position"] - r["train/position"][0])[:, None]
+    on = (x_ws > 0) & (x_ws < p.length)
+    q = r["train/wheels/normal_force"].reshape(r.time.size, 4, 2).sum(axis=2)
+    carried = (q * on).sum(axis=1)
+    assert carried.max() == pytest.approx(93.5e3 * G, rel=0.1)  # the whole wagon was on the span
+    # away from the span ends: the end segments' centres of mass are off their reference points
+    # (their rotational acceleration is not in this sum), and at a span end the sampled switch
+    # between ground and span is one output step apart from the solver's
+    d = p.length / (p.segments - 1)
+    clear = np.all((np.abs(x_ws) > 2 * d) & (np.abs(x_ws - p.length) > 2 * d), axis=1)
+    assert clear.sum() > 0.3 * clear.size
+    assert np.abs(reactions - carried - inertia)[clear].max() < 0.01 * 93.5e3 * G / 4

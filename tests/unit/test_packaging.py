@@ -52,3 +52,15 @@ def test_subpackages_import_and_data_files_are_installed():
     for name in presets.span_names():
         assert presets.span_meta(name)["source"], name
     assert bridgetrain.__version__
+
+
+def test_every_data_file_is_installed():
+    """Each file under models/data in the source tree is in the installed package (package_data)."""
+    from importlib import resources
+
+    source = ROOT / "models" / "data"
+    files = [p for p in source.rglob("*") if p.is_file() and "__pycache__" not in p.parts]
+    installed = resources.files("bridgetrain.models").joinpath("data")
+    for p in files:
+        rel = p.relative_to(source)
+        assert installed.joinpath(*rel.parts).is_file(), f"models/data/{rel} is missing from the installed package"

@@ -79,3 +79,21 @@ def test_action_equals_reaction_through_the_moving_contacts():
     clear = np.all((np.abs(x_ws) > 2 * d) & (np.abs(x_ws - p.length) > 2 * d), axis=1)
     assert clear.sum() > 0.3 * clear.size
     assert np.abs(reactions - carried - inertia)[clear].max() < 0.01 * 93.5e3 * G / 4
+
+
+def test_a_lifted_wheel_carries_no_force():
+    """Unilateral contact: a sprung mass on an unsprung wheel drops off a 10 mm step at 30 m/s;
+    while the wheel is in the air (lift > 0) its contact force is exactly zero, and it lands."""
+    case = bt.Case.from_dict({
+        "train": {"kind": "sprung-mass", "mass": 5000.0, "stiffness": 1e6, "damping": 1e4, "wheel_mass": 500.0,
+                  "contact_stiffness": 1e8},
+        "motion": {"speed": 30.0, "start_position": -60.0},
+        "track": {"profile_x": [-1e4, -40.0, -39.99, 1e4], "profile_z": [0.0, 0.0, -0.01, -0.01]},
+        "solver": {"end_time": 1.0, "time_step": 2.5e-4}})
+    r = bt.run(case)
+    assert r.ok, r.message
+    lift, q = r["train/wheels/lift"][:, 0], r["train/wheels/normal_force"][:, 0]
+    airborne = lift > 1e-4
+    assert airborne.any() and not airborne[-1]
+    assert np.all(q[airborne] == 0.0)
+    assert q[-1] > 0.0 and lift[-1] == 0.0  # landed, back in contact

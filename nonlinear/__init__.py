@@ -1,5 +1,8 @@
-"""Nonlinear extension modules (wheel profile contact, clearances, dry friction).
+"""Nonlinear extension modules: clearances (gap), dry friction, wheel profiles.
 
-Empty in this version: the nonlinear issue adds them behind the interfaces of the span and the
-wagon. Nothing in bridgetrain imports from here yet.
+In this version: the gap element (``gap``), the stick-slip friction element (``friction``) on
+one shared coordinate mechanism (``coordinate_element``), and the S1002 wheel profile
+(``profiles``), each verified in tests/verification. Their use inside the wagon and the
+bearings, switched by the ``[nonlinear]`` configuration section, is the next step of the
+nonlinear issue.
 """

@@ -1,0 +1,59 @@
+"""Dry friction element with stick and slip (bristle model), one mechanism for every use.
+
+Relative sliding coordinate s between two bodies: while sticking, a stiff bristle
+k_stick (s - s_stick) + c_stick s' holds the bodies together; when its force reaches the limit
+F_max = mu N, the element slides with F = -F_max sign(s') (Coulomb). Exudyn's bristle model in
+ObjectConnectorCoordinateSpringDamperExt (frictionProportionalZone = 0, recommended with
+generalized-alpha) implements it in C++. The limit mu N is a parameter: for a load-dependent
+normal force (wedges: mu Q/(tan a -+ mu); centre plate: (2/3) mu N R as a torque; bearings:
+mu N) it is written once per step from the current normal force (lagged by one step).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from bridgetrain.errors import ParameterError
+from bridgetrain.nonlinear.coordinate_element import add_coordinate_element
+
+
+@dataclass(frozen=True)
+class FrictionSpec:
+    """Friction limit F_max [N] (mu N), sticking stiffness [N/m] and damping [N s/m], and an
+    optional linear spring [N/m] in parallel (e.g. the spring a wedge damper sits on)."""
+
+    limit: float
+    sticking_stiffness: float
+    sticking_damping: float = 0.0
+    spring: float = 0.0
+
+    def __post_init__(self):
+        if self.limit < 0:
+            raise ParameterError("friction.limit", self.limit, "a force >= 0")
+        if self.sticking_stiffness <= 0:
+            raise ParameterError("friction.sticking_stiffness", self.sticking_stiffness, "a number > 0")
+
+
+def add_friction(mbs, body0: int, body1: int, local0, local1, axis, spec: FrictionSpec):
+    """Add a stick-slip friction element between two body points along ``axis`` (body 0 axes)."""
+    return add_coordinate_element(
+        mbs, body0, body1, local0, local1, axis, stiffness=spec.spring, dynamicFrictionForce=spec.limit,
+        stickingStiffness=spec.sticking_stiffness, stickingDamping=spec.sticking_damping,
+        frictionProportionalZone=0.0, exponentialDecayStatic=1e-3)
+
+
+def set_friction_limit(mbs, element, limit: float) -> None:
+    """Write a new friction limit mu N [N] (once per step, from the current normal force)."""
+    mbs.SetObjectParameter(element.connector, "dynamicFrictionForce", float(max(limit, 0.0)))
+
+
+def centre_plate_torque(mu: float, normal_force: float, radius: float) -> float:
+    """Yaw friction torque of a flat centre plate with uniform pressure [N m]: (2/3) mu N R."""
+    return 2.0 / 3.0 * mu * normal_force * radius
+
+
+def wedge_friction_force(mu: float, spring_force: float, angle: float, compression: bool) -> float:
+    """Friction force of a massless wedge damper [N] (shared/reference README):
+    mu Q / (tan a - mu) in compression, mu Q / (tan a + mu) in extension; angle a [rad]."""
+    import math
+    t = math.tan(angle)
+    return mu * spring_force / (t - mu) if compression else mu * spring_force / (t + mu)

@@ -1,0 +1,61 @@
+"""Wheel profiles: the S1002 wheel from its analytic definition (EN 13715 / UIC 510-2).
+
+Coordinates as in the standard: s [mm] from the tape circle, positive towards the field side
+(outside of the wheel), F(s) [mm] the increase of the wheel radius over the nominal radius at
+the tape circle (flange tip F = 28 mm near s = -55). Piecewise definition, sections A..H, with
+the polynomial and circle coefficients of the standard as listed in shared/reference/README.md.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# section boundaries [mm], from the field side to the flange back
+_S_AB, _S_BC, _S_CD = 32.158, -26.0, -35.0
+_S_DE, _S_EF, _S_FG, _S_GH = -38.426669071, -39.764473993, -49.662510381, -62.764705882
+S_RANGE = (-70.0, 60.0)   # mm, domain of the definition
+
+_B = (0.0, -3.358537058e-2, 1.565681624e-3, -2.810427944e-5, 5.844240864e-8,
+      -1.562379023e-8, 5.309217349e-15, -5.957839843e-12, 2.646656573e-13)   # tread, powers 0..8
+_C = (4320.221063, 1038.384026, 106.5501873, 6.051367875, 0.2054332446,
+      4.169739389e-3, 4.687195829e-5, 2.252755540e-7)                         # flange root, negated
+
+
+def s1002(s) -> np.ndarray:
+    """Radius increase F(s) [mm] of the S1002 wheel at lateral coordinate(s) s [mm]."""
+    s = np.asarray(s, dtype=float)
+    if np.any((s < S_RANGE[0] - 1e-9) | (s > S_RANGE[1] + 1e-9)):
+        raise ValueError(f"S1002 is defined for {S_RANGE[0]} <= s <= {S_RANGE[1]} mm")
+    f = np.empty_like(s)
+    A = s >= _S_AB
+    B = (s >= _S_BC) & ~A
+    C = (s >= _S_CD) & (s < _S_BC)
+    D = (s >= _S_DE) & (s < _S_CD)
+    E = (s >= _S_EF) & (s < _S_DE)
+    F = (s >= _S_FG) & (s < _S_EF)
+    G = (s >= _S_GH) & (s < _S_FG)
+    H = s < _S_GH
+    f[A] = 1.364323640 - 0.066666667 * s[A]
+    f[B] = np.polynomial.polynomial.polyval(s[B], _B)
+    f[C] = -np.polynomial.polynomial.polyval(s[C], _C)
+    f[D] = 16.446 - np.sqrt(13.0 ** 2 - (s[D] + 26.210665) ** 2)
+    f[E] = -93.576667419 - 2.747477419 * s[E]
+    f[F] = 8.834924130 + np.sqrt(20.0 ** 2 - (s[F] + 58.558326413) ** 2)
+    f[G] = 16.0 + np.sqrt(12.0 ** 2 - (s[G] + 55.0) ** 2)
+    f[H] = 9.519259302 + np.sqrt(20.5 ** 2 - (s[H] + 49.5) ** 2)
+    return f
+
+
+def read_profile_points(path) -> np.ndarray:
+    """(n, 2) points [mm] of a SIMPACK-style .prw/.prr profile file (between point.begin and
+    point.end; lines starting with '!' are comments)."""
+    rows, inside = [], False
+    for line in open(path, encoding="utf-8", errors="replace"):
+        text = line.strip()
+        if text.startswith("point.begin"):
+            inside = True
+            continue
+        if text.startswith("point.end"):
+            break
+        if inside and text and not text.startswith("!"):
+            rows.append([float(v) for v in text.split()[:2]])
+    return np.array(rows)

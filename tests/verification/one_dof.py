@@ -1,0 +1,52 @@
+"""A rigid body that can only slide along x relative to ground, for element-level checks."""
+from __future__ import annotations
+
+import numpy as np
+
+import exudyn as exu
+import exudyn.itemInterface as ei
+
+
+class OneDof:
+    def __init__(self, mass: float, x0: float = 0.0, v0: float = 0.0):
+        self.sc = exu.SystemContainer()
+        self.mbs = mbs = self.sc.AddSystem()
+        self.ground = mbs.AddObject(ei.ObjectGround())
+        self.node = mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[0, 0, 0, 0, 0, 0],
+                                                    initialCoordinates=[x0, 0, 0, 0, 0, 0],
+                                                    initialVelocities=[v0, 0, 0, 0, 0, 0]))
+        self.body = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=self.node, mass=mass, inertia=[1, 1, 1, 0, 0, 0]))
+        gn = mbs.AddNode(ei.NodePointGround())
+        gm = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
+        for q in range(1, 6):
+            mq = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=self.node, coordinate=q))
+            mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[gm, mq]))
+        marker = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=self.body, localPosition=[0, 0, 0]))
+        self.load = mbs.AddLoad(ei.LoadForceVector(markerNumber=marker, loadVector=[0, 0, 0]))
+        self.sensors = {}
+
+    def watch(self):
+        OVT = exu.OutputVariableType
+        for v in ("Displacement", "Velocity"):
+            self.sensors[v] = self.mbs.AddSensor(ei.SensorNode(nodeNumber=self.node, outputVariableType=getattr(OVT, v),
+                                                              storeInternal=True))
+
+    def run(self, end_time: float, h: float, pre_step=None):
+        mbs = self.mbs
+        if pre_step is not None:
+            mbs.SetPreStepUserFunction(pre_step)
+        mbs.Assemble()
+        s = exu.SimulationSettings()
+        s.solution.file.write = False
+        s.solution.sensors.writePeriod = h
+        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        s.timeIntegration.endTime = end_time
+        s.timeIntegration.numberOfSteps = int(round(end_time / h))
+        s.timeIntegration.verboseMode = 0
+        s.timeIntegration.generalizedAlpha.spectralRadius = 1.0
+        s.timeIntegration.newton.relativeTolerance = 1e-10
+        s.timeIntegration.discontinuous.useRecommendedStepSize = False
+        mbs.SolveDynamic(s)
+        d = np.asarray(mbs.GetSensorStoredData(self.sensors["Displacement"]))
+        v = np.asarray(mbs.GetSensorStoredData(self.sensors["Velocity"]))
+        return d[:, 0], d[:, 1], v[:, 1]

@@ -91,3 +91,32 @@ def add_bearings(mbs, span_handles, geometry, bearings) -> list[BearingHandles]:
 def restrained_axes(bearings) -> np.ndarray:
     """(k, 3) mask of the axes each bearing restrains (rigid or elastic)."""
     return np.array([[a is not None for a in b.axes] for b in bearings])
+
+
+def add_bearing_friction(mbs, span_handles, geometry, bearing_handles, mu: float):
+    """Sliding (or roller) bearings at the free end: a stick-slip friction element along x at each
+    vertical bearing of end B, limit mu N with N that bearing's current vertical reaction
+    (written once per step by ``update_bearing_friction``). Returns [(element, bearing handle)]."""
+    from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
+
+    out = []
+    length = float(geometry.x_ref[-1])
+    body = span_handles.bodies[-1]
+    at_b = [bh for bh in bearing_handles if bh.bearing.end == 1 and bh.bearing.axes[2] is not None]
+    n_estimate = 0.5 * float(geometry.masses.sum()) * 9.81 / max(len(at_b), 1)  # dead load, until updated
+    for bh in at_b:
+        br = bh.bearing
+        spec = FrictionSpec(limit=mu * n_estimate, sticking_stiffness=1e10, sticking_damping=1e7)
+        el = add_friction(mbs, span_handles.ground, body, [length, br.y, br.z], [0.0, br.y, br.z], [1, 0, 0], spec)
+        out.append((el, bh, mu))
+    return out
+
+
+def update_bearing_friction(mbs, frictions) -> None:
+    """Friction limits mu |N| from the bearings' current vertical reactions (lagged one step)."""
+    import exudyn as exu
+    from bridgetrain.nonlinear.friction import set_friction_limit
+
+    for el, bh, mu in frictions:
+        n = sum(abs(np.asarray(mbs.GetObjectOutput(o, getattr(exu.OutputVariableType, var)))[2]) for o, var, _ in bh.objects)
+        set_friction_limit(mbs, el, mu * n)

@@ -34,9 +34,12 @@ class FrictionSpec:
 
 
 def add_friction(mbs, body0: int, body1: int, local0, local1, axis, spec: FrictionSpec):
-    """Add a stick-slip friction element between two body points along ``axis`` (body 0 axes)."""
+    """Add a stick-slip friction element between two body points along ``axis`` (body 0 axes).
+
+    Exudyn decides at assembly whether the element has friction at all: the limit it is built
+    with must be > 0 (1e-6 N stands in for 0) for the bristle state to exist."""
     return add_coordinate_element(
-        mbs, body0, body1, local0, local1, axis, stiffness=spec.spring, dynamicFrictionForce=spec.limit,
+        mbs, body0, body1, local0, local1, axis, stiffness=spec.spring, dynamicFrictionForce=max(spec.limit, 1e-6),
         stickingStiffness=spec.sticking_stiffness, stickingDamping=spec.sticking_damping,
         frictionProportionalZone=0.0, exponentialDecayStatic=1e-3)
 

@@ -19,7 +19,8 @@ from bridgetrain.case import Case
 from bridgetrain.errors import SolverError
 from bridgetrain.models.moving_loads import segment_loads
 from bridgetrain.models.span import add_span, span_geometry
-from bridgetrain.models.supports import add_bearings, default_bearings
+from bridgetrain.models.supports import (add_bearing_friction, add_bearings, default_bearings,
+                                         update_bearing_friction)
 from bridgetrain.result import Result, Series, summary_metrics
 from bridgetrain.signals import en1990_cutoff
 
@@ -34,6 +35,12 @@ class SpanModel:
     geometry: object
     handles: object
     bearings: list
+    bearing_friction: list = None   # [(friction element, bearing handles, mu)] when friction is on
+
+    def update(self, t: float) -> None:
+        """Once-per-step update of the span's nonlinear elements (friction limits)."""
+        if self.bearing_friction:
+            update_bearing_friction(self.mbs, self.bearing_friction)
 
 
 def build_span_model(case: Case, gravity: bool = True) -> SpanModel:
@@ -43,7 +50,11 @@ def build_span_model(case: Case, gravity: bool = True) -> SpanModel:
     geo = span_geometry(p)
     handles = add_span(mbs, p, geo, case.config["solver"]["gravity"] if gravity else 0.0)
     bearings = add_bearings(mbs, handles, geo, default_bearings(p))
-    return SpanModel(sc, mbs, p, geo, handles, bearings)
+    model = SpanModel(sc, mbs, p, geo, handles, bearings)
+    nl = case.config["nonlinear"]
+    if nl["friction"]:
+        model.bearing_friction = add_bearing_friction(mbs, handles, geo, bearings, nl["bearing_friction"])
+    return model
 
 
 def apply_segment_loads(model: SpanModel, forces: np.ndarray, moments: np.ndarray) -> None:
@@ -117,6 +128,7 @@ def _simulate(case: Case, result: Result, progress) -> None:
              for v in ("Displacement", "Rotation", "Velocity", "Acceleration")}
     s_brg = [[(xa.object_sensor(mbs, o, getattr(OVT, var)), sign) for o, var, sign in bh.objects]
              for bh in model.bearings]
+    s_fric = [xa.object_sensor(mbs, el.connector, OVT.Force) for el, _, _ in (model.bearing_friction or [])]
     train.add_sensors()
     mbs.Assemble()
     train.after_assemble()
@@ -131,7 +143,12 @@ def _simulate(case: Case, result: Result, progress) -> None:
                                for objs in s_brg])
 
     train.prepare_dynamic(progress)
-    mbs.SetPreStepUserFunction(train)
+
+    def pre_step(mbs_, t):
+        model.update(t)
+        return train(mbs_, t)
+
+    mbs.SetPreStepUserFunction(pre_step)
     end_time = case.end_time()
     solve_start = _time.perf_counter()
     try:
@@ -168,6 +185,11 @@ def _simulate(case: Case, result: Result, progress) -> None:
     ds["bridge/supports/force"] = Series(
         forces - dead_reactions[None], "N", "bearing force on the span, global x,y,z, train-induced "
         "(dead-load reaction subtracted)", {"names": bnames})
+    if s_fric:
+        fnames = [bh.bearing.name for _, bh, _ in model.bearing_friction]
+        ds["bridge/supports/friction_force"] = Series(
+            np.column_stack([xa.sensor_history(mbs, sn)[1][:, 0] for sn in s_fric]), "N",
+            "friction force along x in the free-end bearings (element force, body 1 = span)", {"names": fnames})
     ds["bridge/supports/dead_load_force"] = Series(
         dead_reactions, "N", "bearing force on the span under dead load", {"names": bnames}, time_axis=False)
     ds["train/position"] = Series(case.motion.position(t), "m", "x of the first axle from the span start")

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from bridgetrain.models.vehicle import BodySpec, ConnectionSpec, VehicleSpec, WheelSpec
+from bridgetrain.models.vehicle import BodySpec, ConnectionSpec, GapElementSpec, VehicleSpec, WheelSpec
 from bridgetrain.models.wagon import coupler_params, first_axle_offset, wagon_length, wagon_spec
 
 
@@ -59,10 +59,14 @@ def wheelset_spec(train: dict, start_position: float) -> VehicleSpec:
     return spec.shifted(dx=start_position - x0)
 
 
-def freight_train_spec(train: dict, start_position: float) -> tuple[VehicleSpec, list]:
+def freight_train_spec(train: dict, start_position: float, nonlinear: dict | None = None) -> tuple[VehicleSpec, list]:
     """``wagons`` wagons of preset ``wagon`` coupled in a row, first axle at start_position.
 
-    Returns the spec and the coupler names (front to rear)."""
+    With ``nonlinear.clearances`` each coupler has its slack (a gap element whose stops are the
+    draft gears); ``nonlinear.friction`` and ``clearances`` also switch the wagons' elements
+    (models/wagon.py). Returns the spec and the coupler names (front to rear)."""
+    nl = nonlinear or {}
+    clear, fric = bool(nl.get("clearances")), bool(nl.get("friction"))
     preset, n = train["wagon"], train["wagons"]
     length = wagon_length(preset)
     x_centre = start_position - first_axle_offset(preset)
@@ -71,13 +75,19 @@ def freight_train_spec(train: dict, start_position: float) -> tuple[VehicleSpec,
     cp = coupler_params(preset)
     for k in range(n):
         tag = f"w{k + 1:02d}"
-        spec.extend(wagon_spec(preset, tag).shifted(dx=x_centre - k * length))
+        spec.extend(wagon_spec(preset, tag, clearances=clear, friction=fric).shifted(dx=x_centre - k * length))
         if k > 0:
             name = f"c{k:02d}"
             x = x_centre - (k - 0.5) * length
-            spec.connections.append(ConnectionSpec(
-                "coupler", name, f"w{k:02d}.body", f"{tag}.body", (x, 0.0, cp["height"]),
-                (cp["stiffness"], 0, 0, 0, 0, 0), (cp["damping"], 0, 0, 0, 0, 0)))
+            if clear:
+                from bridgetrain.nonlinear.gap import GapSpec
+                slack = nl["coupler_slack"]
+                spec.gaps.append(GapElementSpec("coupler", name, f"w{k:02d}.body", f"{tag}.body", (x, 0.0, cp["height"]),
+                                                (1.0, 0.0, 0.0), GapSpec(-slack / 2, slack / 2, cp["stiffness"], cp["damping"])))
+            else:
+                spec.connections.append(ConnectionSpec(
+                    "coupler", name, f"w{k:02d}.body", f"{tag}.body", (x, 0.0, cp["height"]),
+                    (cp["stiffness"], 0, 0, 0, 0, 0), (cp["damping"], 0, 0, 0, 0, 0)))
             couplers.append(name)
     spec.driven = [f"w01.ws{i}" for i in range(1, 5)]
     return spec, couplers

@@ -49,6 +49,40 @@ class WheelSpec:
     offset: tuple         # m, contact point relative to the body COG, body axes
 
 
+@dataclass(frozen=True)
+class GapElementSpec:
+    """A clearance between two bodies along a global axis at a point (nonlinear.gap)."""
+
+    kind: str
+    name: str
+    body0: str
+    body1: str
+    position: tuple
+    axis: tuple
+    gap: object           # bridgetrain.nonlinear.gap.GapSpec
+
+
+@dataclass(frozen=True)
+class FrictionElementSpec:
+    """A dry-friction element along (or, rotational, about) a global axis between two bodies.
+
+    Its limit follows the vertical force of connection ``source`` each step:
+    rule "wedge" (params mu, angle [rad], share: mu Q/(tan a -+ mu), Q = share x spring force,
+    compression when the source closes) or "centre_plate" (params mu, radius: (2/3) mu N R)."""
+
+    kind: str
+    name: str
+    body0: str
+    body1: str
+    position: tuple
+    axis: tuple
+    rotational: bool
+    source: str
+    rule: str
+    params: dict
+    sticking_stiffness: float
+
+
 @dataclass
 class VehicleSpec:
     bodies: list = field(default_factory=list)
@@ -59,6 +93,8 @@ class VehicleSpec:
     driven: list = field(default_factory=list)           # body names whose x follows the motion
     laws: dict = field(default_factory=dict)             # wheel name -> contact law
     wheelset_laws: dict = field(default_factory=dict)    # wheelset name -> contact law
+    gaps: list = field(default_factory=list)             # GapElementSpec
+    frictions: list = field(default_factory=list)        # FrictionElementSpec
 
     def body_index(self) -> dict:
         return {b.name: k for k, b in enumerate(self.bodies)}
@@ -76,7 +112,12 @@ class VehicleSpec:
             connections=[ConnectionSpec(c.kind, c.name, c.body0, c.body1, tuple(np.add(c.position, d)),
                                         c.stiffness, c.damping) for c in self.connections],
             wheels=list(self.wheels), wheelsets=list(self.wheelsets), fixed=dict(self.fixed),
-            driven=list(self.driven), laws=dict(self.laws), wheelset_laws=dict(self.wheelset_laws))
+            driven=list(self.driven), laws=dict(self.laws), wheelset_laws=dict(self.wheelset_laws),
+            gaps=[GapElementSpec(g.kind, g.name, g.body0, g.body1, tuple(np.add(g.position, d)), g.axis, g.gap)
+                  for g in self.gaps],
+            frictions=[FrictionElementSpec(f.kind, f.name, f.body0, f.body1, tuple(np.add(f.position, d)), f.axis,
+                                           f.rotational, f.source, f.rule, f.params, f.sticking_stiffness)
+                       for f in self.frictions])
         return out
 
     def extend(self, other: "VehicleSpec") -> None:
@@ -89,3 +130,5 @@ class VehicleSpec:
         self.driven += other.driven
         self.laws.update(other.laws)
         self.wheelset_laws.update(other.wheelset_laws)
+        self.gaps += other.gaps
+        self.frictions += other.frictions

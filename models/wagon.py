@@ -11,7 +11,10 @@ from __future__ import annotations
 
 from bridgetrain.errors import ConfigError
 from bridgetrain.models import presets
-from bridgetrain.models.vehicle import BodySpec, ConnectionSpec, VehicleSpec, WheelSpec
+import math
+
+from bridgetrain.models.vehicle import (BodySpec, ConnectionSpec, FrictionElementSpec, GapElementSpec, VehicleSpec,
+                                        WheelSpec)
 from bridgetrain.models.wheel_rail import linear_law_from_preset
 
 G = 9.80665  # m s-2, for the static wheel load of the contact linearisation
@@ -27,8 +30,15 @@ def wagon_preset_data(name: str) -> dict:
     return data
 
 
-def wagon_spec(preset: str, tag: str, gravity: float = G) -> VehicleSpec:
-    """The wagon ``preset`` centred at x = 0 on the rails (z = 0 at the top of rail)."""
+def wagon_spec(preset: str, tag: str, gravity: float = G, clearances: bool = False,
+               friction: bool = False) -> VehicleSpec:
+    """The wagon ``preset`` centred at x = 0 on the rails (z = 0 at the top of rail).
+
+    ``clearances``: the side bearers become gap elements with the preset's vertical clearance
+    (the centre plate then resists roll with ``centre_plate_roll_stiffness``). ``friction``: the
+    spring sets' vertical viscous stand-in is replaced by friction wedges (limit
+    mu Q / (tan a -+ mu), Q = wedge share of the spring-set force) and the centre plate gets its
+    yaw friction torque (2/3) mu N R."""
     d = wagon_preset_data(preset)
     body, bogie, susp, ax = d["body"], d["bogie"], d["suspension"], d["axles"]
     cargo = d.get("cargo", {"mass": 0.0})
@@ -42,11 +52,34 @@ def wagon_spec(preset: str, tag: str, gravity: float = G) -> VehicleSpec:
     def add(name, mass, inertia, pos):
         spec.bodies.append(BodySpec(f"{tag}.{name}", float(mass), tuple(float(v) for v in inertia), tuple(float(v) for v in pos)))
 
+    nl = d.get("nonlinear", {})
+
     def connect(kind, name, b0, b1, pos, key):
+        k = list(susp[f"{key}_stiffness"]) if key else list(cargo["stiffness"])
+        c = list(susp[f"{key}_damping"]) if key else list(cargo["damping"])
+        if friction and kind == "spring_set":
+            c[2] = 0.0  # the wedges replace the viscous stand-in
+            spec.frictions.append(FrictionElementSpec(
+                "wedge", f"{tag}.{name}.wedge", f"{tag}.{b0}", f"{tag}.{b1}", tuple(float(v) for v in pos),
+                (0.0, 0.0, 1.0), False, f"{tag}.{name}", "wedge",
+                {"mu": nl["wedge_mu"], "angle": math.radians(nl["wedge_angle"]), "share": nl["wedge_spring_share"]},
+                nl["wedge_sticking_stiffness"]))
+        if clearances and kind == "centre_plate":
+            k[3] = nl["centre_plate_roll_stiffness"]
+        if friction and kind == "centre_plate":
+            spec.frictions.append(FrictionElementSpec(
+                "centre_plate_friction", f"{tag}.{name}.friction", f"{tag}.{b0}", f"{tag}.{b1}",
+                tuple(float(v) for v in pos), (0.0, 0.0, 1.0), True, f"{tag}.{name}", "centre_plate",
+                {"mu": nl["centre_plate_mu"], "radius": bogie["centre_plate_radius"]},
+                nl["centre_plate_sticking_stiffness"]))
+        if clearances and kind == "side_bearer":
+            from bridgetrain.nonlinear.gap import GapSpec
+            gap = GapSpec(-nl["side_bearer_clearance"], 1.0, nl["side_bearer_stop_stiffness"], c[2])
+            spec.gaps.append(GapElementSpec("side_bearer", f"{tag}.{name}", f"{tag}.{b1}", f"{tag}.{b0}",
+                                            tuple(float(v) for v in pos), (0.0, 0.0, 1.0), gap))
+            return  # the gap replaces the linear side bearer
         spec.connections.append(ConnectionSpec(kind, f"{tag}.{name}", f"{tag}.{b0}", f"{tag}.{b1}",
-                                               tuple(float(v) for v in pos),
-                                               tuple(susp[f"{key}_stiffness"]) if key else tuple(cargo["stiffness"]),
-                                               tuple(susp[f"{key}_damping"]) if key else tuple(cargo["damping"])))
+                                               tuple(float(v) for v in pos), tuple(k), tuple(c)))
 
     add("body", body["mass"], body["inertia"], (0.0, 0.0, body["cog_height"]))
     if cargo["mass"] > 0:

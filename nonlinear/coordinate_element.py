@@ -21,13 +21,17 @@ class CoordinateElement:
     data_node: int
 
 
-def add_coordinate_element(mbs, body0: int, body1: int, local0, local1, axis, **connector) -> CoordinateElement:
-    """Add a CoordinateSpringDamperExt on s = (p1 - p0) . axis (axis in body 0 axes).
+def add_coordinate_element(mbs, body0: int, body1: int, local0, local1, axis, rotation: bool = False,
+                           **connector) -> CoordinateElement:
+    """Add a CoordinateSpringDamperExt on s = (p1 - p0) . axis (axis in body 0 axes), or with
+    ``rotation`` on the relative rotation of the two bodies about that axis (then the element's
+    force is a torque [N m] and its stiffness is per radian).
 
     ``connector`` holds the Exudyn parameters (stiffness, damping, limit stops, friction)."""
     ground_node = mbs.AddNode(ei.NodePointGround())
     ground = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
-    rel = mbs.AddMarker(ei.MarkerBodiesRelativeTranslationCoordinate(
+    marker = ei.MarkerBodiesRelativeRotationCoordinate if rotation else ei.MarkerBodiesRelativeTranslationCoordinate
+    rel = mbs.AddMarker(marker(
         bodyNumbers=[int(body0), int(body1)], localPosition0=[float(v) for v in local0],
         localPosition1=[float(v) for v in local1], axis0=[float(v) for v in axis]))
     data = mbs.AddNode(ei.NodeGenericData(initialCoordinates=[0.0, 0.0, 0.0], numberOfDataCoordinates=3))

@@ -33,13 +33,14 @@ class FrictionSpec:
             raise ParameterError("friction.sticking_stiffness", self.sticking_stiffness, "a number > 0")
 
 
-def add_friction(mbs, body0: int, body1: int, local0, local1, axis, spec: FrictionSpec):
+def add_friction(mbs, body0: int, body1: int, local0, local1, axis, spec: FrictionSpec, rotation: bool = False):
     """Add a stick-slip friction element between two body points along ``axis`` (body 0 axes).
 
     Exudyn decides at assembly whether the element has friction at all: the limit it is built
     with must be > 0 (1e-6 N stands in for 0) for the bristle state to exist."""
     return add_coordinate_element(
-        mbs, body0, body1, local0, local1, axis, stiffness=spec.spring, dynamicFrictionForce=max(spec.limit, 1e-6),
+        mbs, body0, body1, local0, local1, axis, rotation=rotation, stiffness=spec.spring,
+        dynamicFrictionForce=max(spec.limit, 1e-6),
         stickingStiffness=spec.sticking_stiffness, stickingDamping=spec.sticking_damping,
         frictionProportionalZone=0.0, exponentialDecayStatic=1e-3)
 
@@ -60,3 +61,21 @@ def wedge_friction_force(mu: float, spring_force: float, angle: float, compressi
     import math
     t = math.tan(angle)
     return mu * spring_force / (t - mu) if compression else mu * spring_force / (t + mu)
+
+
+def initialise_sticking(mbs, elements) -> None:
+    """Start each friction element sticking at its current relative coordinate (call after the
+    static solution): the bristle state otherwise starts at 0 and the first step would see the
+    whole static deflection as a bristle stretch."""
+    import exudyn as exu
+    import numpy as np
+
+    if not elements:
+        return
+    initial = exu.ConfigurationType.Initial
+    data = np.array(mbs.systemData.GetDataCoordinates(configuration=initial), dtype=float)
+    for el in elements:
+        idx = mbs.systemData.GetNodeLTGData(el.data_node)
+        data[idx[0]] = 0.0  # stick
+        data[idx[1]] = float(mbs.GetObjectOutput(el.connector, exu.OutputVariableType.Displacement))
+    mbs.systemData.SetDataCoordinates(data.tolist(), configuration=initial)

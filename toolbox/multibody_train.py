@@ -24,7 +24,7 @@ def vehicle_spec(config: dict):
         return sprung_mass_spec(tr, start), []
     if tr["kind"] == "wheelset":
         return wheelset_spec(tr, start), []
-    return freight_train_spec(tr, start)
+    return freight_train_spec(tr, start, config.get("nonlinear"))
 
 
 def check_vehicle(config: dict, spec) -> None:
@@ -85,6 +85,10 @@ class MultibodyTrain:
         self.s_conn = [(xa.object_sensor(mbs, o, OVT.ForceLocal), xa.object_sensor(mbs, o, OVT.TorqueLocal))
                        for _, o in h.connections]
         self.s_creep = [xa.object_sensor(mbs, o, OVT.ForceLocal) for _, o, _, _ in h.creep]
+        self.s_nl = [(xa.object_sensor(mbs, el.connector, OVT.Force), xa.object_sensor(mbs, el.connector, OVT.Displacement),
+                      xa.object_sensor(mbs, el.connector, OVT.Velocity)) for _, el in h.gaps]
+        self.s_fr = [(xa.object_sensor(mbs, el.connector, OVT.Force), xa.object_sensor(mbs, el.connector, OVT.Velocity))
+                     for _, el, _ in h.frictions]
 
     def after_assemble(self):
         track = self.case.config["track"]
@@ -94,6 +98,9 @@ class MultibodyTrain:
         self.updater.update(0.0)
 
     def record_static(self):
+        from bridgetrain.nonlinear.friction import initialise_sticking
+        self.updater.update_friction_limits() if self.h.frictions else None
+        initialise_sticking(self.mbs, [el for _, el, _ in self.h.frictions])
         self.static = {s: np.atleast_1d(xa.sensor_value(self.mbs, s)) for s in sum(self.s_body.values(), []) + self.s_gap}
 
     def prepare_dynamic(self, progress):
@@ -171,7 +178,40 @@ class MultibodyTrain:
         if "coupler" in kinds:
             ds["train/couplers/force"] = Series(-ds["train/connections/coupler/force"].data[:, :, 0], "N",
                                                 "coupler force, longitudinal, tension positive", {"names": self.coupler_names})
+        self._nonlinear_outputs(ds)
         return ds
+
+    def _nonlinear_outputs(self, ds) -> None:
+        """Gap and friction elements: force along their axis (torque for rotational friction) on
+        the second body, relative coordinate, and for friction the slip state (|rate| > 1 mm/s)."""
+        h = self.h
+        groups = {}
+        for k, (g, _) in enumerate(h.gaps):
+            groups.setdefault(("gap", g.kind), []).append(k)
+        for k, (f, _, _) in enumerate(h.frictions):
+            groups.setdefault(("friction", f.kind), []).append(k)
+        for (family, kind), idx in groups.items():
+            if family == "gap":
+                specs = [h.gaps[k][0] for k in idx]
+                s_val = np.column_stack([self._hist(self.s_nl[k][1])[:, 0] for k in idx])
+                v_val = np.column_stack([self._hist(self.s_nl[k][2])[:, 0] for k in idx])
+                force = np.column_stack([np.vectorize(sp.gap.force)(s_val[:, j], v_val[:, j]) for j, sp in enumerate(specs)])
+                attrs = {"names": [sp.name for sp in specs], "body1": [sp.body1 for sp in specs]}
+                if kind == "coupler":
+                    ds["train/couplers/force"] = Series(force, "N", "coupler force, longitudinal, tension positive "
+                                                        "(slack and draft gear)", {"names": self.coupler_names})
+                ds[f"train/connections/{kind}_gap/force"] = Series(force, "N", "gap element force on its second body "
+                                                                   "along the element axis", attrs)
+                ds[f"train/connections/{kind}_gap/coordinate"] = Series(s_val, "m", "relative coordinate of the gap", attrs)
+            else:
+                specs = [h.frictions[k][0] for k in idx]
+                unit = "N m" if specs[0].rotational else "N"
+                force = np.column_stack([self._hist(self.s_fr[k][0])[:, 0] for k in idx])
+                rate = np.column_stack([self._hist(self.s_fr[k][1])[:, 0] for k in idx])
+                attrs = {"names": [sp.name for sp in specs]}
+                ds[f"train/connections/{kind}/force"] = Series(force, unit, "friction force (torque) of the element", attrs)
+                ds[f"train/connections/{kind}/slip"] = Series((np.abs(rate) > 1e-3).astype(np.int8), "-",
+                                                              "1 while sliding (|relative rate| > 1e-3), 0 while sticking", attrs)
 
     def summary(self, ds):
         q = ds["train/wheels/normal_force"].data

@@ -18,6 +18,7 @@ from bridgetrain import exudyn_adapter as xa
 from bridgetrain.case import Case
 from bridgetrain.errors import SolverError
 from bridgetrain.models.moving_loads import segment_loads
+from bridgetrain.nonlinear.friction import initialise_sticking
 from bridgetrain.models.span import add_span, span_geometry
 from bridgetrain.models.supports import (add_bearing_friction, add_bearings, default_bearings,
                                          update_bearing_friction)
@@ -134,6 +135,7 @@ def _simulate(case: Case, result: Result, progress) -> None:
     train.after_assemble()
 
     xa.solve_static(mbs)  # dead load of span and train; becomes the initial state
+    initialise_sticking(mbs, [el for el, _, _ in (model.bearing_friction or [])])
     static = {sn: xa.sensor_value(mbs, sn) for sn in [*s_mid.values(), *sum(s_seg.values(), [])]}
     train.record_static()
     # Dead-load reactions from the dynamic solver itself, one step at rest: Exudyn 1.13's static

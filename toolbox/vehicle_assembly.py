@@ -42,6 +42,8 @@ class VehicleHandles:
     wheel_stiffness: np.ndarray = None
     wheel_damping: np.ndarray = None
     creep: list = field(default_factory=list)         # (wheelset body index, connector, rail marker, law)
+    gaps: list = field(default_factory=list)          # (GapElementSpec, CoordinateElement)
+    frictions: list = field(default_factory=list)     # (FrictionElementSpec, CoordinateElement, source connector)
     current_body: np.ndarray = None                   # Exudyn body each rail marker sits on (wheels)
     damping_loads: list = field(default_factory=list) # per wheel: load for the convective damping term (or None)
     creep_body: np.ndarray = None
@@ -73,6 +75,22 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
         obj = mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
             markerNumbers=[m0, m1], stiffness=np.diag(c.stiffness), damping=np.diag(c.damping)))
         h.connections.append((c, obj))
+    from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
+    from bridgetrain.nonlinear.gap import add_gap
+
+    for g in spec.gaps:
+        i0, i1 = index[g.body0], index[g.body1]
+        p = np.add(g.position, lift)
+        el = add_gap(mbs, h.bodies[i0], h.bodies[i1], p - pos[i0], p - pos[i1], g.axis, g.gap)
+        h.gaps.append((g, el))
+    by_name = {c.name: obj for c, obj in h.connections}
+    for f in spec.frictions:
+        i0, i1 = index[f.body0], index[f.body1]
+        p = np.add(f.position, lift)
+        el = add_friction(mbs, h.bodies[i0], h.bodies[i1], p - pos[i0], p - pos[i1], f.axis,
+                          FrictionSpec(limit=1.0, sticking_stiffness=f.sticking_stiffness,
+                                       sticking_damping=1e-3 * f.sticking_stiffness), rotation=f.rotational)
+        h.frictions.append((f, el, by_name[f.source]))
     for name, coords in spec.fixed.items():
         for q in coords:
             mq = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=h.nodes[index[name]], coordinate=q))
@@ -261,6 +279,25 @@ class ContactUpdater:
         if self.profile is not None and any(load is not None for load in h.damping_loads):
             v = np.asarray(self.mbs.systemData.GetODE2Coordinates_t())
             self.convective_damping_loads(xw, v[self.x_index][h.wheel_x_body])
+        if h.frictions:
+            self.update_friction_limits()
         if changed:
             mbs.AssembleLTGLists()
             self.assemblies += 1
+
+    def update_friction_limits(self) -> None:
+        """Friction limits from the current normal forces (lagged one step): wedges
+        mu Q / (tan a -+ mu) with Q the wedge share of the spring-set force (compression while the
+        set closes), centre plates (2/3) mu N R."""
+        from bridgetrain.nonlinear.friction import centre_plate_torque, set_friction_limit, wedge_friction_force
+
+        mbs = self.mbs
+        for f, el, source in self.h.frictions:
+            n = abs(float(np.asarray(mbs.GetObjectOutput(source, xa.OVT.ForceLocal))[2]))
+            p = f.params
+            if f.rule == "wedge":
+                closing = float(np.asarray(mbs.GetObjectOutput(source, xa.OVT.VelocityLocal))[2]) > 0.0
+                limit = wedge_friction_force(p["mu"], p["share"] * n, p["angle"], closing)
+            else:
+                limit = centre_plate_torque(p["mu"], n, p["radius"])
+            set_friction_limit(mbs, el, limit)

@@ -16,6 +16,9 @@ import numpy as np
 import pytest
 from scipy.signal import find_peaks
 
+import exudyn as exu
+import exudyn.itemInterface as ei
+
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction, centre_plate_torque, wedge_friction_force
 
 from .one_dof import OneDof
@@ -63,3 +66,80 @@ def test_closed_forms_used_by_the_elements():
     a = math.radians(45)
     assert wedge_friction_force(0.3, 10e3, a, True) == pytest.approx(0.3 * 10e3 / (1 - 0.3))
     assert wedge_friction_force(0.3, 10e3, a, False) == pytest.approx(0.3 * 10e3 / (1 + 0.3))
+
+
+def test_wedge_damper_hysteresis_loop_area():
+    """A wedge damper on its spring: a mass on a centring spring, driven by a harmonic force,
+    with friction mu Q/(tan a - mu) while compressing (x' > 0), mu Q/(tan a + mu) while extending,
+    Q = Q0 + k x the spring force under the wedges (limit written each step from the state).
+    Energy dissipated per cycle (loop area of friction force vs x) for strokes between x_min and
+    x_max:  W = (c_c + c_e) [Q0 (x_max - x_min) + k (x_max^2 - x_min^2) / 2],
+    c = mu / (tan a -+ mu). Tolerance 3 % (one-step lag of the limit; the friction force is only
+    known per step, and the reversals stick briefly)."""
+    from bridgetrain.nonlinear.friction import set_friction_limit
+
+    mu, alpha, q0, k, m = 0.3, math.radians(45), 20e3, 4e6, 200.0
+    P, f, k_centre = 40e3, 3.0, 1e7
+    sys = OneDof(m)
+    el = add_friction(sys.mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
+                      FrictionSpec(1.0, sticking_stiffness=1e9, sticking_damping=1e5, spring=k_centre))
+    force_sensor = sys.mbs.AddSensor(ei.SensorObject(objectNumber=el.connector, storeInternal=True,
+                                                     outputVariableType=exu.OutputVariableType.Force))
+    w = 2 * math.pi * f
+
+    def pre(mbs, t):
+        mbs.SetLoadParameter(sys.load, "loadVector", [P * math.sin(w * t), 0, 0])
+        x = mbs.systemData.GetODE2Coordinates()[0]
+        v = mbs.systemData.GetODE2Coordinates_t()[0]
+        set_friction_limit(mbs, el, wedge_friction_force(mu, q0 + k * x, alpha, v > 0))
+        return True
+
+    sys.watch()
+    t, x, v = sys.run(3.0, 1e-4, pre)
+    F = np.asarray(sys.mbs.GetSensorStoredData(force_sensor))[:, 1] - k_centre * x  # friction part only
+    cycle = (t >= 2.0) & (t < 2.0 + 1.0 / f)
+    work = abs(np.trapezoid(F[cycle], x[cycle]))
+    x_min, x_max = x[cycle].min(), x[cycle].max()
+    cc, ce = mu / (math.tan(alpha) - mu), mu / (math.tan(alpha) + mu)
+    ref = (cc + ce) * (q0 * (x_max - x_min) + k * (x_max ** 2 - x_min ** 2) / 2)
+    assert x_max - x_min > 3e-3 and q0 + k * x_min > 0  # the damper strokes, its spring stays loaded
+    assert work == pytest.approx(ref, rel=0.03)
+
+
+def test_centre_plate_yaw_friction_torque():
+    """A rotational friction element with the centre-plate limit (2/3) mu N R: a slowly rising
+    yaw torque is held until it reaches the limit, then the plate turns (1 %)."""
+    import exudyn.itemInterface as ei
+
+    mu, N, R = 0.2, 400e3, 0.15
+    limit = centre_plate_torque(mu, N, R)
+    sys = OneDof(10.0)
+    mbs = sys.mbs
+    # turn the one-dof body into a yaw-only body: free rotation z instead of translation x
+    gn = mbs.AddNode(ei.NodePointGround())
+    gm = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
+    mx = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sys.node, coordinate=0))
+    mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[gm, mx]))
+    for obj in range(mbs.systemData.NumberOfObjects()):
+        if mbs.GetObject(obj)["objectType"] == "ConnectorCoordinate":
+            mk = mbs.GetObject(obj)["markerNumbers"][1]
+            if mbs.GetMarker(mk).get("coordinate") == 5:
+                mbs.SetObjectParameter(obj, "activeConnector", False)
+    el = add_friction(mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [0, 0, 1],
+                      FrictionSpec(limit, sticking_stiffness=1e9, sticking_damping=1e5), rotation=True)
+    marker = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=sys.body, localPosition=[0, 0, 0]))
+    torque = mbs.AddLoad(ei.LoadTorqueVector(markerNumber=marker, loadVector=[0, 0, 0]))
+    rot = mbs.AddSensor(ei.SensorNode(nodeNumber=sys.node, outputVariableType=exu.OutputVariableType.Rotation,
+                                      storeInternal=True))
+    rate = 10e3  # N m / s
+
+    def pre(mbs_, t):
+        mbs_.SetLoadParameter(torque, "loadVector", [0, 0, rate * t])
+        return True
+
+    sys.watch()
+    t, _, _ = sys.run(1.0, 1e-4, pre)
+    yaw = np.asarray(mbs.GetSensorStoredData(rot))[:, 3]
+    turning = np.abs(yaw) > 1e-4
+    assert turning.any()
+    assert rate * t[np.argmax(turning)] == pytest.approx(limit, rel=0.01 + 1e-4 * rate / limit + 0.01)

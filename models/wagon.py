@@ -34,8 +34,9 @@ def wagon_spec(preset: str, tag: str, gravity: float = G, clearances: bool = Fal
                friction: bool = False) -> VehicleSpec:
     """The wagon ``preset`` centred at x = 0 on the rails (z = 0 at the top of rail).
 
-    ``clearances``: the side bearers become gap elements with the preset's vertical clearance
-    (the centre plate then resists roll with ``centre_plate_roll_stiffness``). ``friction``: the
+    ``clearances``: the side bearers become gap elements with the preset's vertical clearance,
+    and the centre plate resists roll up to N R (stiffness ``centre_plate_roll_stiffness`` until
+    then), after which the body rocks about the plate edge. ``friction``: the
     spring sets' vertical viscous stand-in is replaced by friction wedges (limit
     mu Q / (tan a -+ mu), Q = wedge share of the spring-set force) and the centre plate gets its
     yaw friction torque (2/3) mu N R."""
@@ -65,7 +66,13 @@ def wagon_spec(preset: str, tag: str, gravity: float = G, clearances: bool = Fal
                 {"mu": nl["wedge_mu"], "angle": math.radians(nl["wedge_angle"]), "share": nl["wedge_spring_share"]},
                 nl["wedge_sticking_stiffness"]))
         if clearances and kind == "centre_plate":
-            k[3] = nl["centre_plate_roll_stiffness"]
+            # the flat plate resists roll up to N R, then the body rocks about the plate edge until
+            # a side bearer closes: a rotational element about x with limit N R (same mechanism as
+            # friction, N from the plate's vertical force each step)
+            spec.frictions.append(FrictionElementSpec(
+                "centre_plate_rocking", f"{tag}.{name}.rocking", f"{tag}.{b0}", f"{tag}.{b1}",
+                tuple(float(v) for v in pos), (1.0, 0.0, 0.0), True, f"{tag}.{name}", "plate_rocking",
+                {"radius": bogie["centre_plate_radius"]}, nl["centre_plate_roll_stiffness"]))
         if friction and kind == "centre_plate":
             spec.frictions.append(FrictionElementSpec(
                 "centre_plate_friction", f"{tag}.{name}.friction", f"{tag}.{b0}", f"{tag}.{b1}",

@@ -87,8 +87,10 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
     for f in spec.frictions:
         i0, i1 = index[f.body0], index[f.body1]
         p = np.add(f.position, lift)
+        # static solution: friction off (limit ~0), except the plate's roll support (it must hold)
+        static_limit = 1e12 if f.rule == "plate_rocking" else 1.0
         el = add_friction(mbs, h.bodies[i0], h.bodies[i1], p - pos[i0], p - pos[i1], f.axis,
-                          FrictionSpec(limit=1.0, sticking_stiffness=f.sticking_stiffness,
+                          FrictionSpec(limit=static_limit, sticking_stiffness=f.sticking_stiffness,
                                        sticking_damping=1e-3 * f.sticking_stiffness), rotation=f.rotational)
         h.frictions.append((f, el, by_name[f.source]))
     for name, coords in spec.fixed.items():
@@ -288,7 +290,7 @@ class ContactUpdater:
     def update_friction_limits(self) -> None:
         """Friction limits from the current normal forces (lagged one step): wedges
         mu Q / (tan a -+ mu) with Q the wedge share of the spring-set force (compression while the
-        set closes), centre plates (2/3) mu N R."""
+        set closes), centre-plate yaw (2/3) mu N R, centre-plate rocking N R."""
         from bridgetrain.nonlinear.friction import centre_plate_torque, set_friction_limit, wedge_friction_force
 
         mbs = self.mbs
@@ -298,6 +300,8 @@ class ContactUpdater:
             if f.rule == "wedge":
                 closing = float(np.asarray(mbs.GetObjectOutput(source, xa.OVT.VelocityLocal))[2]) > 0.0
                 limit = wedge_friction_force(p["mu"], p["share"] * n, p["angle"], closing)
+            elif f.rule == "plate_rocking":
+                limit = n * p["radius"]  # restoring moment of a flat plate before it tips on its edge
             else:
                 limit = centre_plate_torque(p["mu"], n, p["radius"])
             set_friction_limit(mbs, el, limit)

@@ -143,3 +143,41 @@ def test_centre_plate_yaw_friction_torque():
     turning = np.abs(yaw) > 1e-4
     assert turning.any()
     assert rate * t[np.argmax(turning)] == pytest.approx(limit, rel=0.01 + 1e-4 * rate / limit + 0.01)
+
+
+def test_centre_plate_rocking_limit_is_N_R():
+    """The flat centre plate in roll: the rotational element holds a rising roll moment with its
+    plate stiffness until N R, then the body tips about the plate edge (same mechanism as the
+    yaw friction, limit N R, 1 %)."""
+    N, R = 400e3, 0.15
+    sys = OneDof(10.0)
+    mbs = sys.mbs
+    gn = mbs.AddNode(ei.NodePointGround())
+    gm = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
+    mx = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sys.node, coordinate=0))
+    mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[gm, mx]))
+    for obj in range(mbs.systemData.NumberOfObjects()):
+        if mbs.GetObject(obj)["objectType"] == "ConnectorCoordinate":
+            mk = mbs.GetObject(obj)["markerNumbers"][1]
+            if mbs.GetMarker(mk).get("coordinate") == 3:
+                mbs.SetObjectParameter(obj, "activeConnector", False)
+    add_friction(mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
+                 FrictionSpec(N * R, sticking_stiffness=2e8, sticking_damping=2e5), rotation=True)
+    marker = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=sys.body, localPosition=[0, 0, 0]))
+    torque = mbs.AddLoad(ei.LoadTorqueVector(markerNumber=marker, loadVector=[0, 0, 0]))
+    rot = mbs.AddSensor(ei.SensorNode(nodeNumber=sys.node, outputVariableType=exu.OutputVariableType.Rotation,
+                                      storeInternal=True))
+    rate = 100e3  # N m / s
+
+    def pre(mbs_, t):
+        mbs_.SetLoadParameter(torque, "loadVector", [rate * t, 0, 0])
+        return True
+
+    sys.watch()
+    t, _, _ = sys.run(1.0, 1e-4, pre)
+    roll = np.asarray(mbs.GetSensorStoredData(rot))[:, 1]
+    moment = rate * t
+    held = moment < 0.99 * N * R
+    np.testing.assert_allclose(roll[held], moment[held] / 2e8, rtol=0.02, atol=1e-6)  # plate stiffness
+    tipping = roll > 2 * N * R / 2e8
+    assert moment[np.argmax(tipping)] == pytest.approx(N * R, rel=0.02)

@@ -66,6 +66,7 @@ def wagon_spec(preset: str, tag: str, gravity: float = G, clearances: bool = Fal
                 {"mu": nl["wedge_mu"], "angle": math.radians(nl["wedge_angle"]), "share": nl["wedge_spring_share"]},
                 nl["wedge_sticking_stiffness"]))
         if clearances and kind == "centre_plate":
+            k[3] = nl["centre_plate_roll_stiffness"]  # for the static solution only (activate_rocking)
             # the flat plate resists roll up to N R, then the body rocks about the plate edge until
             # a side bearer closes: a rotational element about x with limit N R (same mechanism as
             # friction, N from the plate's vertical force each step)

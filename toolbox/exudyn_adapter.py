@@ -62,7 +62,10 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
 
 def solve_static(mbs) -> None:
     """Static equilibrium under the current loads, written to the initial values."""
-    ok = mbs.SolveStatic(static_settings(), updateInitialValues=True)
+    try:
+        ok = mbs.SolveStatic(static_settings(), updateInitialValues=True)
+    except Exception as exc:  # Exudyn raises its own SolverError from C++
+        raise SolverError(f"static equilibrium under dead load not found: {exc}", 0.0) from None
     if not ok:
         raise SolverError("static equilibrium under dead load not found", 0.0)
 

@@ -99,7 +99,9 @@ class MultibodyTrain:
 
     def record_static(self):
         from bridgetrain.nonlinear.friction import initialise_sticking
-        self.updater.update_friction_limits() if self.h.frictions else None
+        if self.h.frictions:
+            self.updater.activate_rocking()
+            self.updater.update_friction_limits()
         initialise_sticking(self.mbs, [el for _, el, _ in self.h.frictions])
         self.static = {s: np.atleast_1d(xa.sensor_value(self.mbs, s)) for s in sum(self.s_body.values(), []) + self.s_gap}
 

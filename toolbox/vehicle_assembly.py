@@ -87,11 +87,13 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
     for f in spec.frictions:
         i0, i1 = index[f.body0], index[f.body1]
         p = np.add(f.position, lift)
-        # static solution: friction off (limit ~0), except the plate's roll support (it must hold)
-        static_limit = 1e12 if f.rule == "plate_rocking" else 1.0
+        # static solution: friction off (limit ~0); the plate rocking element waits (inactive) while
+        # the plate connector's linear roll stiffness holds the body, see activate_rocking()
         el = add_friction(mbs, h.bodies[i0], h.bodies[i1], p - pos[i0], p - pos[i1], f.axis,
-                          FrictionSpec(limit=static_limit, sticking_stiffness=f.sticking_stiffness,
+                          FrictionSpec(limit=1.0, sticking_stiffness=f.sticking_stiffness,
                                        sticking_damping=1e-3 * f.sticking_stiffness), rotation=f.rotational)
+        if f.rule == "plate_rocking":
+            mbs.SetObjectParameter(el.connector, "activeConnector", False)
         h.frictions.append((f, el, by_name[f.source]))
     for name, coords in spec.fixed.items():
         for q in coords:
@@ -286,6 +288,18 @@ class ContactUpdater:
         if changed:
             mbs.AssembleLTGLists()
             self.assemblies += 1
+
+    def activate_rocking(self) -> None:
+        """After the static solution: the plate's roll support passes from the connector's linear
+        roll stiffness (used for the static equilibrium) to the rocking element (limit N R)."""
+        mbs = self.mbs
+        for f, el, source in self.h.frictions:
+            if f.rule != "plate_rocking":
+                continue
+            k = np.asarray(mbs.GetObjectParameter(source, "stiffness"), dtype=float).copy()
+            k[3, 3] = 0.0
+            mbs.SetObjectParameter(source, "stiffness", k)
+            mbs.SetObjectParameter(el.connector, "activeConnector", True)
 
     def update_friction_limits(self) -> None:
         """Friction limits from the current normal forces (lagged one step): wedges

@@ -101,8 +101,13 @@ SCHEMA: dict[str, dict[str, Key]] = {
            "(E: PTFE sliding bearing ~0.03, roller ~0.005)", 0.0, 1.0),
         _k("clearances", "bool", False, doc="gap elements: coupler slack, side-bearer clearance"),
         _k("coupler_slack", "float", 0.020, "m", "total slack per coupled pair (E: 10-50 mm)", 0.0, 0.2),
+        _k("wheel_profile", "choice", "cone-1:20", doc="wheel-rail contact law: 1:20 cone (linear) or S1002 on UIC60 1:40",
+           choices=("cone-1:20", "S1002")),
+        _k("wheel_rail_friction", "float", 0.30, "-", "wheel-rail friction coefficient for creep saturation (S1002 law)", 0.0, 1.0),
+        _k("flange_stiffness", "float", 4.0e7, "N m-1", "lateral stiffness of flange contact (E: rail + fastening + Hertz)", 0.0, 1e10, True),
     ]},
     "track": {k.name: k for k in [
+        _k("gauge", "float", 1.520, "m", "track gauge, 14 mm below the rail top (C: 1520 mm network)", 1.0, 1.7),
         _k("profile_x", "floats", None, "m", "x of the vertical rail profile points (ascending, global)", -1e5, 1e5),
         _k("profile_z", "floats", None, "m", "vertical rail profile (irregularity) at profile_x, up positive", -0.1, 0.1),
     ]},

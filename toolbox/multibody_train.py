@@ -70,8 +70,16 @@ class MultibodyTrain:
         b = case.config["bridge"]
         self.rail_height, self.ecc = b["rail_height"], b["track_eccentricity"]
         g = case.config["solver"]["gravity"]
+        nl = case.config["nonlinear"]
+        table = None
+        if nl["wheel_profile"] == "S1002" and self.spec.wheelsets:
+            from bridgetrain.models.presets import wagon_preset
+            from bridgetrain.nonlinear.profile_contact import s1002_uic60_table
+            bogie = wagon_preset(case.config["train"]["wagon"])["bogie"]
+            table = s1002_uic60_table(case.config["track"]["gauge"], bogie["back_to_back"], bogie["tape_circle_offset"])
         self.h = add_vehicle(self.mbs, span_model, self.spec, self.rail_height, g, case.speed,
-                             profile=case.config["track"]["profile_x"] is not None)
+                             profile=case.config["track"]["profile_x"] is not None, profile_law=table,
+                             flange_stiffness=nl["flange_stiffness"])
         out = case.config["solver"]["output_step"]
         self.output_step = out if out > 0 else (FREIGHT_OUTPUT_STEP if case.config["train"]["kind"] == "freight" else 0.0)
         self.progress = None
@@ -94,6 +102,7 @@ class MultibodyTrain:
         track = self.case.config["track"]
         self.updater = ContactUpdater(self.mbs, self.span, self.h, self.case.motion, self.rail_height, self.ecc,
                                       self.case.config["solver"]["time_step"], track["profile_x"], track["profile_z"])
+        self.updater.mu = self.case.config["nonlinear"]["wheel_rail_friction"]
         self.updater.set_camber(*span_dead_load_shape(self.case))
         self.updater.update(0.0)
 

@@ -43,6 +43,9 @@ class VehicleHandles:
     wheel_damping: np.ndarray = None
     creep: list = field(default_factory=list)         # (wheelset body index, connector, rail marker, law)
     gaps: list = field(default_factory=list)          # (GapElementSpec, CoordinateElement)
+    flanges: list = field(default_factory=list)       # per wheelset (left stop marker, right stop marker, objects)
+    profile_law: object = None                        # nonlinear.profile_contact table (S1002) or None
+    tread_loads: list = field(default_factory=list)   # per wheelset: lateral tread-force load
     frictions: list = field(default_factory=list)     # (FrictionElementSpec, CoordinateElement, source connector)
     current_body: np.ndarray = None                   # Exudyn body each rail marker sits on (wheels)
     damping_loads: list = field(default_factory=list) # per wheel: load for the convective damping term (or None)
@@ -50,7 +53,7 @@ class VehicleHandles:
 
 
 def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed: float,
-                profile: bool = False) -> VehicleHandles:
+                profile: bool = False, profile_law=None, flange_stiffness: float = 4e7) -> VehicleHandles:
     """Add bodies, connections, constraints and contact items of ``spec`` to the system."""
     h = VehicleHandles(spec)
     ground = int(span_model.handles.ground)
@@ -135,7 +138,26 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
         obj = mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(markerNumbers=[rail, wheel], stiffness=K, damping=D))
         h.creep.append((i, obj, rail, law))
     h.creep_body = np.full(len(spec.wheelsets), ground, dtype=int)
+    h.profile_law = profile_law
+    if profile_law is not None:
+        for (i, _, _, law) in h.creep:
+            stops = []
+            for sign in (-1.0, 1.0):   # left flange: axis -y, right flange: axis +y (module nonlinear.profile_contact)
+                rel = mbs.AddMarker(ei.MarkerBodiesRelativeTranslationCoordinate(
+                    bodyNumbers=[ground, h.bodies[i]], localPosition0=[float(pos[i, 0]), 0.0, rail_height],
+                    localPosition1=[0.0, 0.0, -law.wheel_radius], axis0=[0.0, sign, 0.0]))
+                data = mbs.AddNode(ei.NodeGenericData(initialCoordinates=[0.0], numberOfDataCoordinates=1))
+                obj = mbs.AddObject(ei.ObjectContactCoordinate(
+                    markerNumbers=[ground_coord, rel], nodeNumber=data, contactStiffness=float(flange_stiffness),
+                    contactDamping=1e-3 * float(flange_stiffness), offset=-profile_law.flange_clearance))
+                stops.append((rel, obj))
+            h.flanges.append(stops)
+            mw = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=h.bodies[i], localPosition=[0.0, 0.0, -law.wheel_radius]))
+            h.tread_loads.append(mbs.AddLoad(ei.LoadForceVector(markerNumber=mw, loadVector=[0, 0, 0])))
     return h
+
+
+SLOW_UPDATE = 1.0e-3  # s, interval of the lagged nonlinear updates (profile law, friction limits)
 
 
 class ContactUpdater:
@@ -164,6 +186,19 @@ class ContactUpdater:
             px, pz = np.asarray(profile_x, float), np.asarray(profile_z, float)
             self.profile = (px, pz, np.diff(pz) / np.diff(px))  # slope of each linear piece
         self.profile_loaded = np.zeros(self.seg_bodies.size, dtype=bool)
+        self.seg_forces = np.zeros((self.seg_bodies.size, 3))
+        self.seg_moments = np.zeros((self.seg_bodies.size, 3))
+        self.mu = 0.3
+        self.creep_state = {}  # per wheelset: (saturation factor, K[5,1], speed) last written
+        self.creep_cache, self.f11 = {}, {}
+        self.last_slow, self.slow_due = -1.0, True
+        # the two wheels (left, right) of each creep wheelset, as wheel indices
+        ws_body = {c[0]: k for k, c in enumerate(handles.creep)}
+        self.wheels_of = [[None, None] for _ in handles.creep]
+        for j, w in enumerate(handles.spec.wheels):
+            k = ws_body.get(handles.wheel_x_body[j])
+            if k is not None:
+                self.wheels_of[k][0 if w.side > 0 else 1] = j
 
     def set_camber(self, camber: np.ndarray, normals: np.ndarray) -> None:
         """Level the rails at the span's dead-load equilibrium (a precambered span): rail points
@@ -200,6 +235,87 @@ class ContactUpdater:
         local = np.column_stack([lx, ly, self.zr + dz])
         return body, local
 
+    def add_rail_loads(self, x, y, fy, fz) -> None:
+        """Accumulate forces (fy lateral, fz vertical) [N] acting on the rail at points (x, y) on
+        the span, as the statically equivalent force and moment at each segment's reference point
+        (rail top at rail_height above the axis); written once per step by flush_rail_loads()."""
+        on = (x > 0.0) & (x < self.length) & ((fy != 0.0) | (fz != 0.0))
+        if not np.any(on):
+            return
+        seg = self.geo.segment_of(x[on])
+        dx, yy, zz = x[on] - self.geo.x_ref[seg], y[on], self.zr
+        F = np.column_stack([np.zeros(seg.size), fy[on], fz[on]])
+        r = np.column_stack([dx, yy, np.full(seg.size, zz)])
+        np.add.at(self.seg_forces, seg, F)
+        np.add.at(self.seg_moments, seg, np.cross(r, F))
+
+    def flush_rail_loads(self) -> None:
+        mbs, sh = self.mbs, self.span_model.handles
+        active = np.any(self.seg_forces != 0.0, axis=1)
+        for i in np.flatnonzero(active | self.profile_loaded):
+            mbs.SetLoadParameter(sh.force_loads[i], "loadVector", self.seg_forces[i].tolist())
+            mbs.SetLoadParameter(sh.torque_loads[i], "loadVector", self.seg_moments[i].tolist())
+        self.profile_loaded = active
+        self.seg_forces[:] = 0.0
+        self.seg_moments[:] = 0.0
+
+    def profile_law_update(self, xs: np.ndarray, speed: float) -> None:
+        """S1002 law, once per step for all wheelsets at once (nonlinear/profile_contact.py):
+        secant conicity in the creep matrices, creep saturation, and the tread contact angles'
+        lateral force. Creep matrices are rewritten only when they change by more than 0.2 %."""
+        mbs, h, table = self.mbs, self.h, self.h.profile_law
+        OVT = xa.OVT
+        gap = np.array([mbs.GetObjectOutput(c, OVT.Distance) for c in h.wheel_contacts], dtype=float)
+        q_wheel = np.maximum(0.0, -h.wheel_stiffness * gap)
+        objs = [c[1] for c in h.creep]
+        u = np.array([mbs.GetObjectOutput(o, OVT.DisplacementLocal)[1] for o in objs])
+        fy = np.array([mbs.GetObjectOutput(o, OVT.ForceLocal)[1] for o in objs])
+        mz = np.array([mbs.GetObjectOutput(o, OVT.TorqueLocal)[2] for o in objs])
+        wl = np.array([w[0] for w in self.wheels_of])
+        wr = np.array([w[1] for w in self.wheels_of])
+        n_left, n_right = q_wheel[wl], q_wheel[wr]
+        laws = [c[3] for c in h.creep]
+        e0 = np.array([law.contact_half_spacing for law in laws])
+        r0 = np.array([law.wheel_radius for law in laws])
+        q0 = np.array([law.static_wheel_load for law in laws])
+        uu = np.where(np.abs(u) > 5e-5, u, 5e-5)
+        secant = np.interp(uu, table.shifts, table.dr) / (2 * uu)
+        n_mean = 0.5 * (n_left + n_right)
+        n_mean = np.where(n_mean > 0.0, n_mean, q0)  # before the static solution: the nominal load
+        f_wheel = 0.5 * np.hypot(fy, mz / e0)
+        e = f_wheel / (self.mu * n_mean)
+        sat = np.where(e < 3, e - e * e / 3 + e ** 3 / 27, 1.0)
+        factor = np.where(e > 1e-9, sat / np.maximum(e, 1e-300), 1.0)
+        lim = np.radians(60.0)
+        a_left = np.clip(np.interp(u, table.shifts, table.angle_left), -lim, lim)
+        a_right = np.clip(np.interp(-u, table.shifts, table.angle_left), -lim, lim)
+        f_tread = n_left * np.tan(a_left) - n_right * np.tan(a_right)
+        for k, (obj, law) in enumerate(zip(objs, laws)):
+            K, D = self.creep_base(law, speed)
+            f11 = self.f11[id(law)]
+            k51 = 2 * f11 * e0[k] * secant[k] / r0[k]
+            key = (factor[k], k51)
+            last = self.creep_state.get(k)
+            if last is None or abs(key[0] - last[0]) > 2e-3 * last[0] or abs(key[1] - last[1]) > 2e-3 * abs(last[1]) \
+                    or speed != last[2]:
+                K = K.copy()
+                K[5, 1] = k51
+                mbs.SetObjectParameter(obj, "stiffness", factor[k] * K)
+                mbs.SetObjectParameter(obj, "damping", factor[k] * D)
+                self.creep_state[k] = (key[0], key[1], speed)
+            mbs.SetLoadParameter(h.tread_loads[k], "loadVector", [0.0, float(f_tread[k]), 0.0])
+        self.add_rail_loads(xs, np.zeros(xs.size) + self.ecc, -f_tread, np.zeros(xs.size))
+
+    def creep_base(self, law, speed: float):
+        """Creep matrices of a law at a speed, cached (the speed changes only with braking)."""
+        key = (id(law), round(speed, 3))
+        if key not in self.creep_cache:
+            if len(self.creep_cache) > 64:
+                self.creep_cache.clear()
+            self.creep_cache[key] = law.creep_matrices(speed)
+            self.f11[id(law)] = law.creep_coefficients()[0]
+        return self.creep_cache[key]
+
     def rail_slope(self, xw: np.ndarray) -> np.ndarray:
         """Slope dz/dx [-] of the rail profile under each wheel (derivative of its linear
         interpolation). The deck's own train-induced slope needs no term here: the contact normal
@@ -224,21 +340,7 @@ class ContactUpdater:
         for k, load in enumerate(h.damping_loads):
             if load is not None:
                 mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, float(f[k])])
-        on = (xw > 0.0) & (xw < self.length) & (f != 0.0)
-        n = self.seg_bodies.size
-        forces, moments = np.zeros((n, 3)), np.zeros((n, 3))
-        if np.any(on):
-            seg = self.geo.segment_of(xw[on])
-            dx, y = xw[on] - self.geo.x_ref[seg], h.wheel_rail_y[on] + self.ecc
-            np.add.at(forces[:, 2], seg, -f[on])
-            np.add.at(moments[:, 0], seg, -f[on] * y)
-            np.add.at(moments[:, 1], seg, f[on] * dx)
-        sh = self.span_model.handles
-        active = forces[:, 2] != 0.0
-        for i in np.flatnonzero(active | self.profile_loaded):
-            mbs.SetLoadParameter(sh.force_loads[i], "loadVector", forces[i].tolist())
-            mbs.SetLoadParameter(sh.torque_loads[i], "loadVector", moments[i].tolist())
-        self.profile_loaded = active
+        self.add_rail_loads(xw, h.wheel_rail_y + self.ecc, np.zeros_like(f), -f)
 
     def __call__(self, mbs, t):
         self.update(t)
@@ -246,6 +348,10 @@ class ContactUpdater:
 
     def update(self, t: float) -> None:
         mbs, h = self.mbs, self.h
+        # profile-law and friction-limit updates (lagged anyway) at most every SLOW_UPDATE seconds
+        self.slow_due = t - self.last_slow >= SLOW_UPDATE - 1e-9 or t == 0.0
+        if self.slow_due:
+            self.last_slow = t
         s = float(self.motion.position(t) - self.motion.position(0.0))
         for obj in h.driven:
             mbs.SetObjectParameter(obj, "offset", s)
@@ -272,19 +378,28 @@ class ContactUpdater:
                 rail = h.creep[k][2]
                 if body[k] != h.creep_body[k]:
                     mbs.SetMarkerParameter(rail, "bodyNumber", int(body[k]))
+                    for rel, _ in (h.flanges[k] if h.flanges else ()):
+                        mbs.SetMarkerParameter(rel, "bodyNumbers", [int(body[k]), int(h.bodies[self.ws_index[k]])])
                     h.creep_body[k] = body[k]
                     changed = True
                 mbs.SetMarkerParameter(rail, "localPosition", local[k].tolist())
+                for rel, _ in (h.flanges[k] if h.flanges else ()):
+                    mbs.SetMarkerParameter(rel, "localPosition0", local[k].tolist())
             v = float(self.motion.velocity(t))
-            if abs(v - self.last_speed) > 0.01 * max(abs(self.last_speed), 1.0):
+            if h.profile_law is not None:
+                if self.slow_due:
+                    self.profile_law_update(xs, v)
+                self.last_speed = v
+            elif abs(v - self.last_speed) > 0.01 * max(abs(self.last_speed), 1.0):
                 for _, obj, _, law in h.creep:
                     mbs.SetObjectParameter(obj, "damping", law.creep_matrices(v)[1])
                 self.last_speed = v
         if self.profile is not None and any(load is not None for load in h.damping_loads):
             v = np.asarray(self.mbs.systemData.GetODE2Coordinates_t())
             self.convective_damping_loads(xw, v[self.x_index][h.wheel_x_body])
-        if h.frictions:
+        if h.frictions and self.slow_due:
             self.update_friction_limits()
+        self.flush_rail_loads()
         if changed:
             mbs.AssembleLTGLists()
             self.assemblies += 1

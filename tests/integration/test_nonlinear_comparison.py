@@ -14,7 +14,8 @@ import bridgetrain as bt
 def test_nonlinear_vs_linear_r1():
     base = {"train": {"kind": "freight", "wagons": 10}, "motion": {"speed": "80 km/h"}}
     linear = bt.run(bt.Case.from_dict(base))
-    nonlinear = bt.run(bt.Case.from_dict({**base, "nonlinear": {"friction": True, "clearances": True}}))
+    nonlinear = bt.run(bt.Case.from_dict({**base, "nonlinear": {"friction": True, "clearances": True,
+                                                                 "wheel_profile": "S1002"}}))
     assert linear.ok and nonlinear.ok, (linear.message, nonlinear.message)
     lines = []
     for key in ("max_deflection", "max_acceleration_en1990", "max_wheel_unloading"):

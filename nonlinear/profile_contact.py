@@ -1,0 +1,90 @@
+"""Profile-based wheel-rail contact law "S1002": S1002 wheels on UIC60 rails canted 1:40.
+
+A table over the wheelset's lateral shift y relative to the track (rigid profiles, no roll;
+nonlinear/contact_geometry.py) gives the rolling-radius difference dr(y) and the contact angle
+of each wheel. Once per time step, from the current state (lagged by one step, like every
+profile-dependent quantity; the normal and creep springs themselves stay implicit in C++):
+- conicity: the creep connector's yaw-moment coupling K[5,1] = 2 f11 e0 gamma_s / r0 uses the
+  secant gamma_s = dr(y) / (2 y) instead of the cone's constant gamma;
+- tread contact angles: lateral force N_L tan(a_L) - N_R tan(a_R) (the gravitational stiffness)
+  on the wheelset, and reversed on the rail under it;
+- flange contact: beyond the flange clearance (contact angle > 60 deg) a lateral stop between
+  wheelset and rail (unilateral C++ contact element, implicit) with the flange-rail stiffness;
+- creep saturation (Shen, Hedrick, Elkins 1983): F = mu N (e - e^2/3 + e^3/27), e = F_lin/(mu N),
+  for e < 3, else mu N: the creep matrices are scaled by F/F_lin.
+Normal contact keeps the linearised Hertz spring in series with the track (models/wheel_rail.py).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+
+import numpy as np
+
+from bridgetrain.nonlinear.contact_geometry import contact_table, equivalent_conicity
+from bridgetrain.nonlinear.profiles import read_profile_points
+
+FLANGE_ANGLE = np.radians(60.0)     # contact angles above this are flange contact
+
+
+@lru_cache(maxsize=None)
+def uic60_1_40() -> np.ndarray:
+    """UIC60 rail head canted 1:40 [mm] (y to the field side, z down), shipped in models/data."""
+    path = resources.files("bridgetrain.models").joinpath("data", "profiles", "UIC60_1-40.prr")
+    with resources.as_file(path) as p:
+        return read_profile_points(p)
+
+
+@dataclass(frozen=True)
+class ProfileContactTable:
+    """Contact geometry over the lateral shift u [m] towards the left rail (u > 0)."""
+
+    shifts: np.ndarray        # m
+    dr: np.ndarray            # m, r_left - r_right
+    angle_left: np.ndarray    # rad, contact angle of the left wheel (own frame, z down slope)
+    flange_clearance: float   # m, first shift with flange contact
+
+    def secant_conicity(self, u: float) -> float:
+        """dr(u) / (2 u) [-] (the tangent at 0.05 mm for smaller shifts)."""
+        uu = u if abs(u) > 5e-5 else 5e-5
+        return float(np.interp(uu, self.shifts, self.dr) / (2 * uu))
+
+    def tread_angles(self, u: float) -> tuple[float, float]:
+        """Contact angles of the left and right wheel [rad], limited to the tread (the flange is
+        the stop element's)."""
+        a_left = float(np.interp(u, self.shifts, self.angle_left))
+        a_right = float(np.interp(-u, self.shifts, self.angle_left))
+        lim = FLANGE_ANGLE
+        return float(np.clip(a_left, -lim, lim)), float(np.clip(a_right, -lim, lim))
+
+    def equivalent_conicity(self, amplitude: float) -> float:
+        """Equivalent conicity [-] by harmonic linearisation at amplitude [m]."""
+        return equivalent_conicity(self.shifts, self.dr, amplitude)
+
+
+@lru_cache(maxsize=None)
+def s1002_uic60_table(gauge: float, back_to_back: float, tape_offset: float) -> ProfileContactTable:
+    """Table for S1002 wheels (back-to-back and tape-circle offset [m]) on UIC60 1:40 rails at
+    track gauge [m] (measured 14 mm below the rail top)."""
+    rail = uic60_1_40()
+    gauge_face = rail[rail[:, 0] < -20]
+    y_gauge = float(np.interp(14.0, gauge_face[::-1, 1], gauge_face[::-1, 0]))
+    tape_circle = (back_to_back / 2 + tape_offset) * 1e3 - (gauge / 2 * 1e3 - y_gauge)
+    u = np.linspace(-15.0, 15.0, 601)
+    dr, angle, _ = contact_table(rail, tape_circle, u)
+    flange = u[(u > 0) & (np.abs(angle) > FLANGE_ANGLE)]
+    clearance = float(flange[0]) if flange.size else 15.0
+    return ProfileContactTable(u * 1e-3, dr * 1e-3, angle, clearance * 1e-3)
+
+
+def she_saturation(f_linear: float, mu_n: float) -> float:
+    """Shen-Hedrick-Elkins factor F_sat / F_lin [-] for a linear creep force F_lin [N] and
+    friction limit mu N [N]."""
+    if mu_n <= 0:
+        return 0.0
+    e = abs(f_linear) / mu_n
+    if e < 1e-9:
+        return 1.0
+    sat = (e - e * e / 3 + e ** 3 / 27) if e < 3 else 1.0
+    return sat / e

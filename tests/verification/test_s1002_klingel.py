@@ -1,0 +1,51 @@
+"""Klingel oscillation of a free wheelset with the S1002 law (S1002 on UIC60 1:40, standard gauge).
+
+The kinematic wavelength from the equivalent conicity at the oscillation's amplitude,
+lambda = 2 pi sqrt(r0 e0 / gamma_e(A)) (harmonic linearisation of the tabulated rolling-radius
+difference), against the simulated free wheelset (secant conicity, tread contact angles and
+creep saturation per step) at low speed: within 5 % (the issue's). Standard gauge 1435 mm,
+flange back distance 1360 mm, r0 = 0.46 m, e0 = 0.75 m (the Manchester benchmark wheelset);
+measured 0.6 % (A = 3 mm). The amplitude decays slowly (the tread contact angles' lateral
+forces), so gamma_e is taken at the mean amplitude of the run.
+"""
+from __future__ import annotations
+
+import math
+import re
+from importlib import resources
+
+import numpy as np
+import pytest
+from scipy.signal import find_peaks
+
+import bridgetrain as bt
+from bridgetrain.nonlinear.profile_contact import s1002_uic60_table
+
+
+def _standard_gauge_wheelset(tmp_path):
+    text = resources.files("bridgetrain.models").joinpath("data", "wagons", "12-132-loaded.toml").read_text()
+    for key, value in (("wheel_radius", "0.460"), ("contact_half_spacing", "0.750"), ("back_to_back", "1.360")):
+        text = re.sub(rf"^{key} = .*$", f"{key} = {value}", text, flags=re.M)
+    path = tmp_path / "standard_gauge.toml"
+    path.write_text(text)
+    return str(path)
+
+
+def test_klingel_wavelength_from_equivalent_conicity(tmp_path):
+    case = bt.Case.from_dict({
+        "train": {"kind": "wheelset", "wagon": _standard_gauge_wheelset(tmp_path), "initial_lateral_shift": 0.003},
+        "track": {"gauge": 1.435}, "nonlinear": {"wheel_profile": "S1002"},
+        "motion": {"speed": 3.0, "start_position": -200.0},
+        "solver": {"end_time": 30.0, "time_step": 1e-3, "output_step": 0.005}})
+    r = bt.run(case)
+    assert r.ok, r.message
+    y = r["train/bodies/displacement"][:, 0, 1]
+    x = r["train/position"]
+    peaks, _ = find_peaks(np.abs(y))
+    crossings = x[1:][np.diff(np.sign(y)) != 0]
+    assert crossings.size >= 8
+    wavelength = 2 * np.diff(crossings).mean()
+    table = s1002_uic60_table(1.435, 1.360, 0.070)
+    gamma = table.equivalent_conicity(np.abs(y[peaks]).mean())
+    assert 0.1 < gamma < 0.4
+    assert wavelength == pytest.approx(2 * math.pi * math.sqrt(0.46 * 0.75 / gamma), rel=0.05)

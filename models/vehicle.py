@@ -50,8 +50,8 @@ class WheelSpec:
 
 
 @dataclass(frozen=True)
-class GapElementSpec:
-    """A clearance between two bodies along a global axis at a point (nonlinear.gap)."""
+class AxisElementSpec:
+    """A scalar nonlinear element between two bodies along a global axis at a point."""
 
     kind: str
     name: str
@@ -59,23 +59,24 @@ class GapElementSpec:
     body1: str
     position: tuple
     axis: tuple
+
+
+@dataclass(frozen=True)
+class GapElementSpec(AxisElementSpec):
+    """A clearance (nonlinear.gap)."""
+
     gap: object           # bridgetrain.nonlinear.gap.GapSpec
 
 
 @dataclass(frozen=True)
-class FrictionElementSpec:
-    """A dry-friction element along (or, rotational, about) a global axis between two bodies.
+class FrictionElementSpec(AxisElementSpec):
+    """A dry-friction element along (or, rotational, about) the axis.
 
-    Its limit follows the vertical force of connection ``source`` each step:
-    rule "wedge" (params mu, angle [rad], share: mu Q/(tan a -+ mu), Q = share x spring force,
-    compression when the source closes) or "centre_plate" (params mu, radius: (2/3) mu N R)."""
+    Its limit follows the vertical force of connection ``source`` each step: rule "wedge"
+    (params mu, angle [rad], share: mu Q/(tan a -+ mu), Q = share x spring force, compression
+    when the source closes), "centre_plate" (params mu, radius: (2/3) mu N R) or "plate_rocking"
+    (params radius: N R)."""
 
-    kind: str
-    name: str
-    body0: str
-    body1: str
-    position: tuple
-    axis: tuple
     rotational: bool
     source: str
     rule: str

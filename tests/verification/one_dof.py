@@ -1,4 +1,4 @@
-"""A rigid body that can only slide along x relative to ground, for element-level checks."""
+"""A rigid body with one free coordinate relative to ground (x, or a rotation), for element checks."""
 from __future__ import annotations
 
 import numpy as np
@@ -8,28 +8,33 @@ import exudyn.itemInterface as ei
 
 
 class OneDof:
-    def __init__(self, mass: float, x0: float = 0.0, v0: float = 0.0):
+    def __init__(self, mass: float, x0: float = 0.0, v0: float = 0.0, dof: int = 0):
+        """``dof``: the free node coordinate (0 = x, 3/4/5 = rotation about x/y/z); x0, v0 set it."""
         self.sc = exu.SystemContainer()
         self.mbs = mbs = self.sc.AddSystem()
         self.ground = mbs.AddObject(ei.ObjectGround())
+        q0, v = [0.0] * 6, [0.0] * 6
+        q0[dof], v[dof] = x0, v0
         self.node = mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[0, 0, 0, 0, 0, 0],
-                                                    initialCoordinates=[x0, 0, 0, 0, 0, 0],
-                                                    initialVelocities=[v0, 0, 0, 0, 0, 0]))
+                                                    initialCoordinates=q0, initialVelocities=v))
         self.body = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=self.node, mass=mass, inertia=[1, 1, 1, 0, 0, 0]))
         gn = mbs.AddNode(ei.NodePointGround())
         gm = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
-        for q in range(1, 6):
+        for q in (c for c in range(6) if c != dof):
             mq = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=self.node, coordinate=q))
             mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[gm, mq]))
         marker = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=self.body, localPosition=[0, 0, 0]))
         self.load = mbs.AddLoad(ei.LoadForceVector(markerNumber=marker, loadVector=[0, 0, 0]))
+        self.torque = mbs.AddLoad(ei.LoadTorqueVector(markerNumber=marker, loadVector=[0, 0, 0]))
+        self.dof = dof
         self.sensors = {}
 
     def watch(self):
         OVT = exu.OutputVariableType
-        for v in ("Displacement", "Velocity"):
-            self.sensors[v] = self.mbs.AddSensor(ei.SensorNode(nodeNumber=self.node, outputVariableType=getattr(OVT, v),
-                                                              storeInternal=True))
+        kinds = ("Displacement", "Velocity") if self.dof < 3 else ("Rotation", "AngularVelocity")
+        for name, v in zip(("Displacement", "Velocity"), kinds):
+            self.sensors[name] = self.mbs.AddSensor(ei.SensorNode(nodeNumber=self.node, outputVariableType=getattr(OVT, v),
+                                                                 storeInternal=True))
 
     def run(self, end_time: float, h: float, pre_step=None):
         mbs = self.mbs
@@ -49,4 +54,5 @@ class OneDof:
         mbs.SolveDynamic(s)
         d = np.asarray(mbs.GetSensorStoredData(self.sensors["Displacement"]))
         v = np.asarray(mbs.GetSensorStoredData(self.sensors["Velocity"]))
-        return d[:, 0], d[:, 1], v[:, 1]
+        c = 1 + self.dof % 3
+        return d[:, 0], d[:, c], v[:, c]

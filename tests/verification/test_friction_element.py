@@ -106,78 +106,39 @@ def test_wedge_damper_hysteresis_loop_area():
     assert work == pytest.approx(ref, rel=0.03)
 
 
-def test_centre_plate_yaw_friction_torque():
-    """A rotational friction element with the centre-plate limit (2/3) mu N R: a slowly rising
-    yaw torque is held until it reaches the limit, then the plate turns (1 %)."""
-    import exudyn.itemInterface as ei
-
-    mu, N, R = 0.2, 400e3, 0.15
-    limit = centre_plate_torque(mu, N, R)
-    sys = OneDof(10.0)
-    mbs = sys.mbs
-    # turn the one-dof body into a yaw-only body: free rotation z instead of translation x
-    gn = mbs.AddNode(ei.NodePointGround())
-    gm = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
-    mx = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sys.node, coordinate=0))
-    mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[gm, mx]))
-    for obj in range(mbs.systemData.NumberOfObjects()):
-        if mbs.GetObject(obj)["objectType"] == "ConnectorCoordinate":
-            mk = mbs.GetObject(obj)["markerNumbers"][1]
-            if mbs.GetMarker(mk).get("coordinate") == 5:
-                mbs.SetObjectParameter(obj, "activeConnector", False)
-    el = add_friction(mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [0, 0, 1],
-                      FrictionSpec(limit, sticking_stiffness=1e9, sticking_damping=1e5), rotation=True)
-    marker = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=sys.body, localPosition=[0, 0, 0]))
-    torque = mbs.AddLoad(ei.LoadTorqueVector(markerNumber=marker, loadVector=[0, 0, 0]))
-    rot = mbs.AddSensor(ei.SensorNode(nodeNumber=sys.node, outputVariableType=exu.OutputVariableType.Rotation,
-                                      storeInternal=True))
-    rate = 10e3  # N m / s
+def _rotational_hold(limit, axis, dof, stiffness, rate):
+    """A body free to turn about one axis, held by a rotational friction element of the given
+    limit; a torque rising at ``rate`` [N m/s]. Returns (time, torque, rotation)."""
+    sys = OneDof(10.0, dof=dof)
+    add_friction(sys.mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], axis,
+                 FrictionSpec(limit, sticking_stiffness=stiffness, sticking_damping=1e-3 * stiffness), rotation=True)
 
     def pre(mbs_, t):
-        mbs_.SetLoadParameter(torque, "loadVector", [0, 0, rate * t])
+        mbs_.SetLoadParameter(sys.torque, "loadVector", list(np.asarray(axis, dtype=float) * rate * t))
         return True
 
     sys.watch()
-    t, _, _ = sys.run(1.0, 1e-4, pre)
-    yaw = np.asarray(mbs.GetSensorStoredData(rot))[:, 3]
+    t, angle, _ = sys.run(1.0, 1e-4, pre)
+    return t, rate * t, angle
+
+
+def test_centre_plate_yaw_friction_torque():
+    """A rotational friction element with the centre-plate limit (2/3) mu N R: a slowly rising
+    yaw torque is held until it reaches the limit, then the plate turns (2 %)."""
+    limit = centre_plate_torque(0.2, 400e3, 0.15)
+    t, torque, yaw = _rotational_hold(limit, [0, 0, 1], 5, 1e9, 10e3)
     turning = np.abs(yaw) > 1e-4
     assert turning.any()
-    assert rate * t[np.argmax(turning)] == pytest.approx(limit, rel=0.01 + 1e-4 * rate / limit + 0.01)
+    assert torque[np.argmax(turning)] == pytest.approx(limit, rel=0.02)
 
 
 def test_centre_plate_rocking_limit_is_N_R():
     """The flat centre plate in roll: the rotational element holds a rising roll moment with its
     plate stiffness until N R, then the body tips about the plate edge (same mechanism as the
-    yaw friction, limit N R, 1 %)."""
-    N, R = 400e3, 0.15
-    sys = OneDof(10.0)
-    mbs = sys.mbs
-    gn = mbs.AddNode(ei.NodePointGround())
-    gm = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gn, coordinate=0))
-    mx = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sys.node, coordinate=0))
-    mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[gm, mx]))
-    for obj in range(mbs.systemData.NumberOfObjects()):
-        if mbs.GetObject(obj)["objectType"] == "ConnectorCoordinate":
-            mk = mbs.GetObject(obj)["markerNumbers"][1]
-            if mbs.GetMarker(mk).get("coordinate") == 3:
-                mbs.SetObjectParameter(obj, "activeConnector", False)
-    add_friction(mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
-                 FrictionSpec(N * R, sticking_stiffness=2e8, sticking_damping=2e5), rotation=True)
-    marker = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=sys.body, localPosition=[0, 0, 0]))
-    torque = mbs.AddLoad(ei.LoadTorqueVector(markerNumber=marker, loadVector=[0, 0, 0]))
-    rot = mbs.AddSensor(ei.SensorNode(nodeNumber=sys.node, outputVariableType=exu.OutputVariableType.Rotation,
-                                      storeInternal=True))
-    rate = 100e3  # N m / s
-
-    def pre(mbs_, t):
-        mbs_.SetLoadParameter(torque, "loadVector", [rate * t, 0, 0])
-        return True
-
-    sys.watch()
-    t, _, _ = sys.run(1.0, 1e-4, pre)
-    roll = np.asarray(mbs.GetSensorStoredData(rot))[:, 1]
-    moment = rate * t
+    yaw friction, limit N R, 2 %)."""
+    N, R, k = 400e3, 0.15, 2e8
+    t, moment, roll = _rotational_hold(N * R, [1, 0, 0], 3, k, 100e3)
     held = moment < 0.99 * N * R
-    np.testing.assert_allclose(roll[held], moment[held] / 2e8, rtol=0.02, atol=1e-6)  # plate stiffness
-    tipping = roll > 2 * N * R / 2e8
+    np.testing.assert_allclose(roll[held], moment[held] / k, rtol=0.02, atol=1e-6)  # plate stiffness
+    tipping = roll > 2 * N * R / k
     assert moment[np.argmax(tipping)] == pytest.approx(N * R, rel=0.02)

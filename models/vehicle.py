@@ -74,14 +74,15 @@ class FrictionElementSpec(AxisElementSpec):
 
     Its limit follows the vertical force of connection ``source`` each step: rule "wedge"
     (params mu, angle [rad], share: mu Q/(tan a -+ mu), Q = share x spring force, compression
-    when the source closes), "centre_plate" (params mu, radius: (2/3) mu N R) or "plate_rocking"
-    (params radius: N R)."""
+    when the source closes), "centre_plate" (params mu, radius: (2/3) mu N R), "plate_rocking"
+    (params radius: N R) or "coulomb" (params mu: mu N)."""
 
     rotational: bool
     source: str
     rule: str
     params: dict
     sticking_stiffness: float
+    stops: object = None  # optional GapSpec: limit stops in the same element (a joint with clearance)
 
 
 @dataclass
@@ -96,6 +97,8 @@ class VehicleSpec:
     wheelset_laws: dict = field(default_factory=dict)    # wheelset name -> contact law
     gaps: list = field(default_factory=list)             # GapElementSpec
     frictions: list = field(default_factory=list)        # FrictionElementSpec
+    static_support: dict = field(default_factory=dict)   # connection name -> stiffness axes used only
+                                                          # for the static solution (then released)
 
     def body_index(self) -> dict:
         return {b.name: k for k, b in enumerate(self.bodies)}
@@ -117,8 +120,9 @@ class VehicleSpec:
             gaps=[GapElementSpec(g.kind, g.name, g.body0, g.body1, tuple(np.add(g.position, d)), g.axis, g.gap)
                   for g in self.gaps],
             frictions=[FrictionElementSpec(f.kind, f.name, f.body0, f.body1, tuple(np.add(f.position, d)), f.axis,
-                                           f.rotational, f.source, f.rule, f.params, f.sticking_stiffness)
-                       for f in self.frictions])
+                                           f.rotational, f.source, f.rule, f.params, f.sticking_stiffness, f.stops)
+                       for f in self.frictions],
+            static_support=dict(self.static_support))
         return out
 
     def extend(self, other: "VehicleSpec") -> None:
@@ -133,3 +137,4 @@ class VehicleSpec:
         self.wheelset_laws.update(other.wheelset_laws)
         self.gaps += other.gaps
         self.frictions += other.frictions
+        self.static_support.update(other.static_support)

@@ -36,10 +36,11 @@ def wagon_spec(preset: str, tag: str, gravity: float = G, clearances: bool = Fal
 
     ``clearances``: the side bearers become gap elements with the preset's vertical clearance,
     and the centre plate resists roll up to N R (stiffness ``centre_plate_roll_stiffness`` until
-    then), after which the body rocks about the plate edge. ``friction``: the
+    then), after which the body rocks about the plate edge; the axle boxes get their pedestal
+    gaps (longitudinal, lateral) with bump stops instead of linear springs. ``friction``: the
     spring sets' vertical viscous stand-in is replaced by friction wedges (limit
     mu Q / (tan a -+ mu), Q = wedge share of the spring-set force) and the centre plate gets its
-    yaw friction torque (2/3) mu N R."""
+    yaw friction torque (2/3) mu N R, and the axle-box crowns friction mu N (x and y)."""
     d = wagon_preset_data(preset)
     body, bogie, susp, ax = d["body"], d["bogie"], d["suspension"], d["axles"]
     cargo = d.get("cargo", {"mass": 0.0})
@@ -66,7 +67,8 @@ def wagon_spec(preset: str, tag: str, gravity: float = G, clearances: bool = Fal
                 {"mu": nl["wedge_mu"], "angle": math.radians(nl["wedge_angle"]), "share": nl["wedge_spring_share"]},
                 nl["wedge_sticking_stiffness"]))
         if clearances and kind == "centre_plate":
-            k[3] = nl["centre_plate_roll_stiffness"]  # for the static solution only (activate_rocking)
+            k[3] = nl["centre_plate_roll_stiffness"]  # for the static solution only, then the rocking element
+            spec.static_support[f"{tag}.{name}"] = (3,)
             # the flat plate resists roll up to N R, then the body rocks about the plate edge until
             # a side bearer closes: a rotational element about x with limit N R (same mechanism as
             # friction, N from the plate's vertical force each step)
@@ -80,6 +82,26 @@ def wagon_spec(preset: str, tag: str, gravity: float = G, clearances: bool = Fal
                 tuple(float(v) for v in pos), (0.0, 0.0, 1.0), True, f"{tag}.{name}", "centre_plate",
                 {"mu": nl["centre_plate_mu"], "radius": bogie["centre_plate_radius"]},
                 nl["centre_plate_sticking_stiffness"]))
+        if kind == "axle_box" and (clearances or friction):
+            from bridgetrain.nonlinear.gap import GapSpec
+            for axis_index, (axis, gap_key) in enumerate((((1.0, 0.0, 0.0), "axle_box_gap_longitudinal"),
+                                                          ((0.0, 1.0, 0.0), "axle_box_gap_lateral"))):
+                stops = None
+                if clearances:
+                    # the pedestal gap and its stops replace the linear spring after the static solution
+                    spec.static_support.setdefault(f"{tag}.{name}", ())
+                    spec.static_support[f"{tag}.{name}"] += (axis_index,)
+                    gap = nl[gap_key]
+                    stops = GapSpec(-gap, gap, nl["axle_box_stop_stiffness"], c[axis_index])
+                    if not friction:
+                        spec.gaps.append(GapElementSpec(
+                            "axle_box", f"{tag}.{name}.{'xy'[axis_index]}", f"{tag}.{b0}", f"{tag}.{b1}",
+                            tuple(float(v) for v in pos), axis, stops))
+                if friction:  # with clearances: one element holds the crown friction and the stops
+                    spec.frictions.append(FrictionElementSpec(
+                        "axle_box_friction", f"{tag}.{name}.{'xy'[axis_index]}.friction", f"{tag}.{b0}", f"{tag}.{b1}",
+                        tuple(float(v) for v in pos), axis, False, f"{tag}.{name}", "coulomb",
+                        {"mu": nl["axle_box_crown_mu"]}, nl["axle_box_sticking_stiffness"], stops))
         if clearances and kind == "side_bearer":
             from bridgetrain.nonlinear.gap import GapSpec
             gap = GapSpec(-nl["side_bearer_clearance"], 1.0, nl["side_bearer_stop_stiffness"], c[2])

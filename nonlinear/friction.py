@@ -33,13 +33,20 @@ class FrictionSpec:
             raise ParameterError("friction.sticking_stiffness", self.sticking_stiffness, "a number > 0")
 
 
-def add_friction(mbs, body0: int, body1: int, local0, local1, axis, spec: FrictionSpec, rotation: bool = False):
+def add_friction(mbs, body0: int, body1: int, local0, local1, axis, spec: FrictionSpec, rotation: bool = False,
+                 stops=None):
     """Add a stick-slip friction element between two body points along ``axis`` (body 0 axes).
 
     Exudyn decides at assembly whether the element has friction at all: the limit it is built
-    with must be > 0 (1e-6 N stands in for 0) for the bristle state to exist."""
+    with must be > 0 (1e-6 N stands in for 0) for the bristle state to exist. ``stops`` (a
+    nonlinear.gap.GapSpec) adds limit stops to the same element: a joint with clearance and
+    friction in one C++ element."""
+    extra = {}
+    if stops is not None:
+        extra = dict(useLimitStops=True, limitStopsLower=stops.lower, limitStopsUpper=stops.upper,
+                     limitStopsStiffness=stops.stop_stiffness, limitStopsDamping=stops.stop_damping)
     return add_coordinate_element(
-        mbs, body0, body1, local0, local1, axis, rotation=rotation, stiffness=spec.spring,
+        mbs, body0, body1, local0, local1, axis, rotation=rotation, stiffness=spec.spring, **extra,
         dynamicFrictionForce=max(spec.limit, 1e-6),
         stickingStiffness=spec.sticking_stiffness, stickingDamping=spec.sticking_damping,
         frictionProportionalZone=0.0, exponentialDecayStatic=1e-3)

@@ -96,10 +96,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("initial_lateral_shift", "float", 0.0, "m", "initial lateral displacement of the wheelset (kind = 'wheelset')", -0.02, 0.02),
     ]},
     "nonlinear": {k.name: k for k in [
-        _k("friction", "bool", False, doc="dry friction: free-end bearings, friction wedges, centre-plate yaw"),
+        _k("friction", "bool", False, doc="dry friction: free-end bearings, friction wedges, centre-plate yaw, axle-box crowns"),
         _k("bearing_friction", "float", 0.03, "-", "friction coefficient of the free-end bearings "
            "(E: PTFE sliding bearing ~0.03, roller ~0.005)", 0.0, 1.0),
-        _k("clearances", "bool", False, doc="gap elements: coupler slack, side-bearer clearance"),
+        _k("clearances", "bool", False, doc="gap elements: coupler slack, side-bearer clearance, axle-box pedestal gaps"),
         _k("coupler_slack", "float", 0.020, "m", "total slack per coupled pair (E: 10-50 mm)", 0.0, 0.2),
         _k("wheel_profile", "choice", "cone-1:20", doc="wheel-rail contact law: 1:20 cone (linear) or S1002 on UIC60 1:40",
            choices=("cone-1:20", "S1002")),

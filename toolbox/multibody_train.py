@@ -108,8 +108,8 @@ class MultibodyTrain:
 
     def record_static(self):
         from bridgetrain.nonlinear.friction import initialise_sticking
+        self.updater.release_static_supports()
         if self.h.frictions:
-            self.updater.activate_rocking()
             self.updater.update_friction_limits()
         initialise_sticking(self.mbs, [el for _, el, _ in self.h.frictions])
         self.static = {s: np.atleast_1d(xa.sensor_value(self.mbs, s)) for s in sum(self.s_body.values(), []) + self.s_gap}

@@ -94,7 +94,8 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
         # the plate connector's linear roll stiffness holds the body, see activate_rocking()
         el = add_friction(mbs, h.bodies[i0], h.bodies[i1], p - pos[i0], p - pos[i1], f.axis,
                           FrictionSpec(limit=1.0, sticking_stiffness=f.sticking_stiffness,
-                                       sticking_damping=1e-3 * f.sticking_stiffness), rotation=f.rotational)
+                                       sticking_damping=1e-3 * f.sticking_stiffness), rotation=f.rotational,
+                          stops=f.stops)
         if f.rule == "plate_rocking":
             mbs.SetObjectParameter(el.connector, "activeConnector", False)
         h.frictions.append((f, el, by_name[f.source]))
@@ -157,7 +158,7 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
     return h
 
 
-SLOW_UPDATE = 1.0e-3  # s, interval of the lagged nonlinear updates (profile law, friction limits)
+SLOW_UPDATE = 2.0e-3  # s, interval of the lagged nonlinear updates (profile law, friction limits)
 
 
 class ContactUpdater:
@@ -191,6 +192,7 @@ class ContactUpdater:
         self.mu = 0.3
         self.creep_state = {}  # per wheelset: (saturation factor, K[5,1], speed) last written
         self.creep_cache, self.f11 = {}, {}
+        self.friction_limits = {}
         self.last_slow, self.slow_due = -1.0, True
         # the two wheels (left, right) of each creep wheelset, as wheel indices
         ws_body = {c[0]: k for k, c in enumerate(handles.creep)}
@@ -404,33 +406,46 @@ class ContactUpdater:
             mbs.AssembleLTGLists()
             self.assemblies += 1
 
-    def activate_rocking(self) -> None:
-        """After the static solution: the plate's roll support passes from the connector's linear
-        roll stiffness (used for the static equilibrium) to the rocking element (limit N R)."""
+    def release_static_supports(self) -> None:
+        """After the static solution: linear stiffness that only held the static equilibrium
+        (axle boxes inside their pedestal gaps, the centre plate's roll) is released, and the
+        plate rocking elements (limit N R) take over the roll."""
         mbs = self.mbs
-        for f, el, source in self.h.frictions:
-            if f.rule != "plate_rocking":
-                continue
-            k = np.asarray(mbs.GetObjectParameter(source, "stiffness"), dtype=float).copy()
-            k[3, 3] = 0.0
-            mbs.SetObjectParameter(source, "stiffness", k)
-            mbs.SetObjectParameter(el.connector, "activeConnector", True)
+        by_name = {c.name: obj for c, obj in self.h.connections}
+        for name, axes in self.h.spec.static_support.items():
+            k = np.asarray(mbs.GetObjectParameter(by_name[name], "stiffness"), dtype=float).copy()
+            for a in axes:
+                k[a, a] = 0.0
+            mbs.SetObjectParameter(by_name[name], "stiffness", k)
+        for f, el, _ in self.h.frictions:
+            if f.rule == "plate_rocking":
+                mbs.SetObjectParameter(el.connector, "activeConnector", True)
 
     def update_friction_limits(self) -> None:
-        """Friction limits from the current normal forces (lagged one step): wedges
-        mu Q / (tan a -+ mu) with Q the wedge share of the spring-set force (compression while the
-        set closes), centre-plate yaw (2/3) mu N R, centre-plate rocking N R."""
+        """Friction limits from the current normal forces (lagged): wedges mu Q / (tan a -+ mu)
+        with Q the wedge share of the spring-set force (compression while the set closes),
+        centre-plate yaw (2/3) mu N R, centre-plate rocking N R, axle-box crowns mu N. Each source
+        is read once; a limit is rewritten only when it changes by more than 0.5 %."""
         from bridgetrain.nonlinear.friction import centre_plate_torque, set_friction_limit, wedge_friction_force
 
         mbs = self.mbs
-        for f, el, source in self.h.frictions:
-            n = abs(float(np.asarray(mbs.GetObjectOutput(source, xa.OVT.ForceLocal))[2]))
+        normal, closing = {}, {}
+        for k, (f, el, source) in enumerate(self.h.frictions):
+            if source not in normal:
+                normal[source] = abs(float(mbs.GetObjectOutput(source, xa.OVT.ForceLocal)[2]))
+            n = normal[source]
             p = f.params
             if f.rule == "wedge":
-                closing = float(np.asarray(mbs.GetObjectOutput(source, xa.OVT.VelocityLocal))[2]) > 0.0
-                limit = wedge_friction_force(p["mu"], p["share"] * n, p["angle"], closing)
+                if source not in closing:
+                    closing[source] = float(mbs.GetObjectOutput(source, xa.OVT.VelocityLocal)[2]) > 0.0
+                limit = wedge_friction_force(p["mu"], p["share"] * n, p["angle"], closing[source])
             elif f.rule == "plate_rocking":
                 limit = n * p["radius"]  # restoring moment of a flat plate before it tips on its edge
+            elif f.rule == "coulomb":
+                limit = p["mu"] * n
             else:
                 limit = centre_plate_torque(p["mu"], n, p["radius"])
-            set_friction_limit(mbs, el, limit)
+            last = self.friction_limits.get(k)
+            if last is None or abs(limit - last) > 5e-3 * max(last, 1.0):
+                set_friction_limit(mbs, el, limit)
+                self.friction_limits[k] = limit

@@ -11,7 +11,8 @@ profile-dependent quantity; the normal and creep springs themselves stay implici
 - flange contact: beyond the flange clearance (contact angle > 60 deg) a lateral stop between
   wheelset and rail (unilateral C++ contact element, implicit) with the flange-rail stiffness;
 - creep saturation (Shen, Hedrick, Elkins 1983): F = mu N (e - e^2/3 + e^3/27), e = F_lin/(mu N),
-  for e < 3, else mu N: the creep matrices are scaled by F/F_lin.
+  for e < 3, else mu N; or Polach's (2000) law (``creep_law = "Polach"``): the creep matrices
+  are scaled by F/F_lin.
 Normal contact keeps the linearised Hertz spring in series with the track (models/wheel_rail.py).
 """
 from __future__ import annotations
@@ -88,3 +89,17 @@ def she_saturation(f_linear: float, mu_n: float) -> float:
         return 1.0
     sat = (e - e * e / 3 + e ** 3 / 27) if e < 3 else 1.0
     return sat / e
+
+
+def polach_saturation(f_linear: float, mu_n: float, k_a: float = 1.0, k_s: float = 1.0) -> float:
+    """Polach (2000) factor F_sat / F_lin [-]: F = (2 mu N / pi) (k_A e / (1 + (k_A e)^2) +
+    arctan(k_S e)) with the gradient e = pi F_lin / (4 mu N) (so that F -> F_lin for small creep
+    when k_A = k_S = 1); k_A, k_S reduce the adhesion and slip areas (1 = Polach 1999 basic form)."""
+    if mu_n <= 0:
+        return 0.0
+    e_lin = abs(f_linear) / mu_n
+    if e_lin < 1e-9:
+        return 0.5 * (k_a + k_s)
+    eps = np.pi * e_lin / 4
+    f = (2 / np.pi) * (k_a * eps / (1 + (k_a * eps) ** 2) + np.arctan(k_s * eps))
+    return float(f / e_lin)

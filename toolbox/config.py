@@ -104,6 +104,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("wheel_profile", "choice", "cone-1:20", doc="wheel-rail contact law: 1:20 cone (linear) or S1002 on UIC60 1:40",
            choices=("cone-1:20", "S1002")),
         _k("wheel_rail_friction", "float", 0.30, "-", "wheel-rail friction coefficient for creep saturation (S1002 law)", 0.0, 1.0),
+        _k("creep_law", "choice", "SHE", doc="creep saturation of the S1002 law: Shen-Hedrick-Elkins or Polach",
+           choices=("SHE", "Polach")),
         _k("flange_stiffness", "float", 4.0e7, "N m-1", "lateral stiffness of flange contact (E: rail + fastening + Hertz)", 0.0, 1e10, True),
     ]},
     "track": {k.name: k for k in [

@@ -103,6 +103,7 @@ class MultibodyTrain:
         self.updater = ContactUpdater(self.mbs, self.span, self.h, self.case.motion, self.rail_height, self.ecc,
                                       self.case.config["solver"]["time_step"], track["profile_x"], track["profile_z"])
         self.updater.mu = self.case.config["nonlinear"]["wheel_rail_friction"]
+        self.updater.creep_law = self.case.config["nonlinear"]["creep_law"]
         self.updater.set_camber(*span_dead_load_shape(self.case))
         self.updater.update(0.0)
 

@@ -193,6 +193,7 @@ class ContactUpdater:
         self.creep_state = {}  # per wheelset: (saturation factor, K[5,1], speed) last written
         self.creep_cache, self.f11 = {}, {}
         self.friction_limits = {}
+        self.creep_law = "SHE"
         self.last_slow, self.slow_due = -1.0, True
         # the two wheels (left, right) of each creep wheelset, as wheel indices
         ws_body = {c[0]: k for k, c in enumerate(handles.creep)}
@@ -286,7 +287,11 @@ class ContactUpdater:
         n_mean = np.where(n_mean > 0.0, n_mean, q0)  # before the static solution: the nominal load
         f_wheel = 0.5 * np.hypot(fy, mz / e0)
         e = f_wheel / (self.mu * n_mean)
-        sat = np.where(e < 3, e - e * e / 3 + e ** 3 / 27, 1.0)
+        if self.creep_law == "Polach":  # same law as nonlinear.profile_contact.polach_saturation, vectorised
+            eps = np.pi * e / 4
+            sat = (2 / np.pi) * (eps / (1 + eps * eps) + np.arctan(eps))
+        else:                           # Shen-Hedrick-Elkins, as profile_contact.she_saturation
+            sat = np.where(e < 3, e - e * e / 3 + e ** 3 / 27, 1.0)
         factor = np.where(e > 1e-9, sat / np.maximum(e, 1e-300), 1.0)
         lim = np.radians(60.0)
         a_left = np.clip(np.interp(u, table.shifts, table.angle_left), -lim, lim)

@@ -1,8 +1,9 @@
 """Linear vs nonlinear: the R1 freight crossing with every nonlinear element on vs off.
 
 Both runs finish; the differences in deck peak deflection, EN 1990 deck acceleration, wheel
-unloading and coupler forces are printed (for the closing note and a reader of the test log),
-and the nonlinear run costs at most twice the linear one (the issue's speed requirement).
+unloading and coupler forces are printed (for the closing note and a reader of the test log).
+The speed requirement (nonlinear within 2x the linear wall time) is measured in
+bench/bench_nonlinear.py, not asserted here: timings in tests depend on the machine's load.
 """
 from __future__ import annotations
 
@@ -30,4 +31,3 @@ def test_nonlinear_vs_linear_r1():
     assert nonlinear.summary["max_deflection"] == pytest.approx(linear.summary["max_deflection"], rel=0.05)
     assert "train/connections/wedge/slip" in nonlinear.datasets
     assert "bridge/supports/friction_force" in nonlinear.datasets
-    assert nonlinear.wall_time < 2.0 * linear.wall_time

@@ -13,7 +13,10 @@ profile-dependent quantity; the normal and creep springs themselves stay implici
 - creep saturation (Shen, Hedrick, Elkins 1983): F = mu N (e - e^2/3 + e^3/27), e = F_lin/(mu N),
   for e < 3, else mu N; or Polach's (2000) law (``creep_law = "Polach"``): the creep matrices
   are scaled by F/F_lin.
-Normal contact keeps the linearised Hertz spring in series with the track (models/wheel_rail.py).
+- normal contact: Hertz N = K_h delta^1.5 with K_h from the local curvatures at the contact point
+  (table), in series with the track spring: the contact element's stiffness is the tangent
+  series stiffness 1/(1/k_H + 1/k_track), k_H = 1.5 K_h^(2/3) N^(1/3) at the current wheel load,
+  rewritten each update (so the force follows Hertz's law through the load history).
 """
 from __future__ import annotations
 
@@ -24,7 +27,7 @@ from importlib import resources
 import numpy as np
 
 from bridgetrain.nonlinear.contact_geometry import contact_table, equivalent_conicity
-from bridgetrain.nonlinear.profiles import read_profile_points
+from bridgetrain.nonlinear.profiles import read_profile_points, s1002
 
 FLANGE_ANGLE = np.radians(60.0)     # contact angles above this are flange contact
 
@@ -45,6 +48,11 @@ class ProfileContactTable:
     dr: np.ndarray            # m, r_left - r_right
     angle_left: np.ndarray    # rad, contact angle of the left wheel (own frame, z down slope)
     flange_clearance: float   # m, first shift with flange contact
+    kh_left: np.ndarray = None  # N/m^1.5, Hertz constant of the left wheel's contact (local curvatures)
+
+    def hertz_constants(self, u: float) -> tuple[float, float]:
+        """Hertz constants K_h [N/m^1.5] of the left and right wheel contacts at shift u [m]."""
+        return float(np.interp(u, self.shifts, self.kh_left)), float(np.interp(-u, self.shifts, self.kh_left))
 
     def secant_conicity(self, u: float) -> float:
         """dr(u) / (2 u) [-] (the tangent at 0.05 mm for smaller shifts)."""
@@ -73,10 +81,32 @@ def s1002_uic60_table(gauge: float, back_to_back: float, tape_offset: float) -> 
     y_gauge = float(np.interp(14.0, gauge_face[::-1, 1], gauge_face[::-1, 0]))
     tape_circle = (back_to_back / 2 + tape_offset) * 1e3 - (gauge / 2 * 1e3 - y_gauge)
     u = np.linspace(-15.0, 15.0, 601)
-    dr, angle, _ = contact_table(rail, tape_circle, u)
+    dr, angle, y_contact = contact_table(rail, tape_circle, u)
     flange = u[(u > 0) & (np.abs(angle) > FLANGE_ANGLE)]
     clearance = float(flange[0]) if flange.size else 15.0
-    return ProfileContactTable(u * 1e-3, dr * 1e-3, angle, clearance * 1e-3)
+    kh = hertz_constants_along(rail, tape_circle, u, y_contact)
+    return ProfileContactTable(u * 1e-3, dr * 1e-3, angle, clearance * 1e-3, kh)
+
+
+def hertz_constants_along(rail: np.ndarray, tape_circle: float, u, y_contact, r0: float = 0.475) -> np.ndarray:
+    """K_h [N/m^1.5] at each contact point (nonlinear/hertz.py) from the local curvatures:
+    rolling radius r0 + F along x; across, the rail's curvature z_r'' (convex > 0) and the
+    wheel's -F'' (the S1002 tread is concave), both from the profiles (z down). Where the
+    profiles conform (relative curvature <= 0.5 1/m) the curvature is held at 0.5 1/m."""
+    from bridgetrain.nonlinear.hertz import hertz
+
+    out = []
+    for shift, yc in zip(u, y_contact):
+        s = yc - (tape_circle + shift)
+        h = 0.05  # mm
+        f = s1002(np.clip([s - h, s, s + h], -70.0, 60.0))
+        zr = np.interp([yc - h, yc, yc + h], rail[:, 0], rail[:, 1])
+        k_wheel = -(f[0] - 2 * f[1] + f[2]) / h ** 2 * 1e3     # 1/m
+        k_rail = (zr[0] - 2 * zr[1] + zr[2]) / h ** 2 * 1e3     # 1/m
+        A = 0.5 / (r0 + f[1] * 1e-3)
+        B = max(0.5 * (k_rail + k_wheel), 0.5)
+        out.append(hertz(100e3, A, B).kh)
+    return np.array(out)
 
 
 def she_saturation(f_linear: float, mu_n: float) -> float:

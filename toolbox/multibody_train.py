@@ -109,6 +109,9 @@ class MultibodyTrain:
 
     def record_static(self):
         from bridgetrain.nonlinear.friction import initialise_sticking
+        self.static_stiffness = self.h.wheel_stiffness.copy()  # the stiffness of the static solution
+        self.updater.static_done = True
+        self.h.stiffness_history.clear()
         self.updater.release_static_supports()
         if self.h.frictions:
             self.updater.update_friction_limits()
@@ -140,13 +143,22 @@ class MultibodyTrain:
         _, v = xa.sensor_history(self.mbs, sensor)
         return v - self.static[sensor] if subtract else v
 
+    def stiffness_at(self, t) -> np.ndarray:
+        """(n, n_wheels) normal stiffness in force at each output time (constant for the linear
+        law; the S1002 law rewrites it, and its history is recorded)."""
+        k = np.tile(self.static_stiffness, (t.size, 1))
+        for t_change, values in self.h.stiffness_history:
+            k[t >= t_change - 1e-12] = values
+        return k
+
     def wheel_forces(self, t):
         """(Q (n, n_w) [N], lift (n, n_w) [m], Q at static equilibrium (n_w,) [N])."""
         h = self.h
         gap = np.column_stack([self._hist(s)[:, 0] for s in self.s_gap])
         rate = np.gradient(gap, t, axis=0) if t.size > 2 else np.zeros_like(gap)
-        q = np.where(gap < 0, np.maximum(0.0, -h.wheel_stiffness * gap - h.wheel_damping * rate), 0.0)
-        q_static = np.array([max(0.0, -k * self.static[s][0]) for k, s in zip(h.wheel_stiffness, self.s_gap)])
+        stiffness = self.stiffness_at(t)
+        q = np.where(gap < 0, np.maximum(0.0, -stiffness * gap - h.wheel_damping * rate), 0.0)
+        q_static = np.array([max(0.0, -k * self.static[s][0]) for k, s in zip(self.static_stiffness, self.s_gap)])
         return q, np.maximum(gap, 0.0), q_static
 
     def outputs(self, t):

@@ -46,6 +46,7 @@ class VehicleHandles:
     flanges: list = field(default_factory=list)       # per wheelset (left stop marker, right stop marker, objects)
     profile_law: object = None                        # nonlinear.profile_contact table (S1002) or None
     tread_loads: list = field(default_factory=list)   # per wheelset: lateral tread-force load
+    stiffness_history: list = field(default_factory=list)  # (time, wheel normal stiffness) when it changes
     frictions: list = field(default_factory=list)     # (FrictionElementSpec, CoordinateElement, source connector)
     current_body: np.ndarray = None                   # Exudyn body each rail marker sits on (wheels)
     damping_loads: list = field(default_factory=list) # per wheel: load for the convective damping term (or None)
@@ -194,6 +195,9 @@ class ContactUpdater:
         self.creep_cache, self.f11 = {}, {}
         self.friction_limits = {}
         self.creep_law = "SHE"
+        self.static_done = False
+        self.track_stiffness = np.array([getattr(handles.spec.laws[w.name], "track_stiffness", 0.0)
+                                         for w in handles.spec.wheels], dtype=float)
         self.last_slow, self.slow_due = -1.0, True
         # the two wheels (left, right) of each creep wheelset, as wheel indices
         ws_body = {c[0]: k for k, c in enumerate(handles.creep)}
@@ -294,6 +298,23 @@ class ContactUpdater:
             sat = np.where(e < 3, e - e * e / 3 + e ** 3 / 27, 1.0)
         factor = np.where(e > 1e-9, sat / np.maximum(e, 1e-300), 1.0)
         lim = np.radians(60.0)
+        # Hertz with local curvatures, in series with the track: tangent stiffness at the current load
+        kh_left = np.interp(u, table.shifts, table.kh_left)
+        kh_right = np.interp(-u, table.shifts, table.kh_left)
+        k_new = h.wheel_stiffness.copy()
+        for kh, idx, n_w in ((kh_left, wl, n_left), (kh_right, wr, n_right)):
+            # before the static solution the loads are not known: the static wheel load; later a
+            # nearly unloaded or lifted wheel keeps 20 % of it
+            n_eff = np.maximum(n_w, 0.2 * q0) if self.static_done else q0
+            k_h = 1.5 * kh ** (2 / 3) * n_eff ** (1 / 3)
+            k_t = self.track_stiffness[idx]
+            k_new[idx] = np.where(k_t > 0, 1.0 / (1.0 / k_h + 1.0 / np.where(k_t > 0, k_t, 1.0)), k_h)
+        changed_k = np.abs(k_new - h.wheel_stiffness) > 5e-3 * h.wheel_stiffness
+        for j in np.flatnonzero(changed_k):
+            mbs.SetObjectParameter(h.wheel_contacts[j], "contactStiffness", float(k_new[j]))
+        if np.any(changed_k):
+            h.wheel_stiffness = np.where(changed_k, k_new, h.wheel_stiffness)
+            h.stiffness_history.append((self.mbs.systemData.GetTime(), h.wheel_stiffness.copy()))
         a_left = np.clip(np.interp(u, table.shifts, table.angle_left), -lim, lim)
         a_right = np.clip(np.interp(-u, table.shifts, table.angle_left), -lim, lim)
         f_tread = n_left * np.tan(a_left) - n_right * np.tan(a_right)

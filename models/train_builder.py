@@ -79,15 +79,17 @@ def freight_train_spec(train: dict, start_position: float, nonlinear: dict | Non
         if k > 0:
             name = f"c{k:02d}"
             x = x_centre - (k - 0.5) * length
+            spec.connections.append(ConnectionSpec(
+                "coupler", name, f"w{k:02d}.body", f"{tag}.body", (x, 0.0, cp["height"]),
+                (cp["stiffness"], 0, 0, 0, 0, 0), (cp["damping"], 0, 0, 0, 0, 0)))
             if clear:
+                # inside the slack the wagons are free along x: the linear coupler holds the static
+                # solution and is released after it (VehicleSpec.static_support), the gap takes over
                 from bridgetrain.nonlinear.gap import GapSpec
                 slack = nl["coupler_slack"]
                 spec.gaps.append(GapElementSpec("coupler", name, f"w{k:02d}.body", f"{tag}.body", (x, 0.0, cp["height"]),
                                                 (1.0, 0.0, 0.0), GapSpec(-slack / 2, slack / 2, cp["stiffness"], cp["damping"])))
-            else:
-                spec.connections.append(ConnectionSpec(
-                    "coupler", name, f"w{k:02d}.body", f"{tag}.body", (x, 0.0, cp["height"]),
-                    (cp["stiffness"], 0, 0, 0, 0, 0), (cp["damping"], 0, 0, 0, 0, 0)))
+                spec.static_support[name] = (0,)
             couplers.append(name)
     spec.driven = [f"w01.ws{i}" for i in range(1, 5)]
     return spec, couplers

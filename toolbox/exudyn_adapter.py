@@ -31,12 +31,12 @@ def _silence(settings) -> None:
     settings.show.statistics = False
 
 
-def static_settings():
+def static_settings(relative_tolerance: float = 1e-7):
     """Settings for the dead-load static solution (sparse, tight tolerance)."""
     s = exu.SimulationSettings()
     _silence(s)
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    s.staticSolver.newton.relativeTolerance = 1e-7
+    s.staticSolver.newton.relativeTolerance = relative_tolerance
     s.staticSolver.newton.absoluteTolerance = 1e-6
     return s
 
@@ -61,13 +61,19 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
 
 
 def solve_static(mbs) -> None:
-    """Static equilibrium under the current loads, written to the initial values."""
-    try:
-        ok = mbs.SolveStatic(static_settings(), updateInitialValues=True)
-    except Exception as exc:  # Exudyn raises its own SolverError from C++
-        raise SolverError(f"static equilibrium under dead load not found: {exc}", 0.0) from None
-    if not ok:
-        raise SolverError("static equilibrium under dead load not found", 0.0)
+    """Static equilibrium under the current loads, written to the initial values.
+
+    Relative residual 1e-7 first; long trains with many stiff nonlinear elements reach a
+    round-off floor near 1e-6 (measured: 10 wagons with every nonlinear element), so a second
+    attempt accepts 1e-5 (a residual of ~10 N against MN of dead load)."""
+    message = ""
+    for tolerance in (1e-7, 1e-5):
+        try:
+            if mbs.SolveStatic(static_settings(tolerance), updateInitialValues=True):
+                return
+        except Exception as exc:  # Exudyn raises its own SolverError from C++
+            message = f": {exc}"
+    raise SolverError(f"static equilibrium under dead load not found{message}", 0.0)
 
 
 def solve_dynamic(mbs, settings) -> None:

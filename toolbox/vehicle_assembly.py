@@ -91,13 +91,13 @@ def add_vehicle(mbs, span_model, spec, rail_height: float, gravity: float, speed
     for f in spec.frictions:
         i0, i1 = index[f.body0], index[f.body1]
         p = np.add(f.position, lift)
-        # static solution: friction off (limit ~0); the plate rocking element waits (inactive) while
-        # the plate connector's linear roll stiffness holds the body, see activate_rocking()
+        # static solution: friction elements inactive (the plate connector's linear roll stiffness
+        # holds the body meanwhile), see release_static_supports()
         el = add_friction(mbs, h.bodies[i0], h.bodies[i1], p - pos[i0], p - pos[i1], f.axis,
                           FrictionSpec(limit=1.0, sticking_stiffness=f.sticking_stiffness,
                                        sticking_damping=1e-3 * f.sticking_stiffness), rotation=f.rotational,
                           stops=f.stops)
-        if f.rule == "plate_rocking":
+        if f.stops is None:  # pure friction is off for the static solution: inactive until released
             mbs.SetObjectParameter(el.connector, "activeConnector", False)
         h.frictions.append((f, el, by_name[f.source]))
     for name, coords in spec.fixed.items():
@@ -435,17 +435,20 @@ class ContactUpdater:
     def release_static_supports(self) -> None:
         """After the static solution: linear stiffness that only held the static equilibrium
         (axle boxes inside their pedestal gaps, the centre plate's roll) is released, and the
-        plate rocking elements (limit N R) take over the roll."""
+        friction elements (inactive during the static solution; the plate rocking elements,
+        limit N R, take over the roll) become active, sticking at the static state."""
         mbs = self.mbs
         by_name = {c.name: obj for c, obj in self.h.connections}
         for name, axes in self.h.spec.static_support.items():
             k = np.asarray(mbs.GetObjectParameter(by_name[name], "stiffness"), dtype=float).copy()
+            c = np.asarray(mbs.GetObjectParameter(by_name[name], "damping"), dtype=float).copy()
             for a in axes:
                 k[a, a] = 0.0
+                c[a, a] = 0.0
             mbs.SetObjectParameter(by_name[name], "stiffness", k)
+            mbs.SetObjectParameter(by_name[name], "damping", c)
         for f, el, _ in self.h.frictions:
-            if f.rule == "plate_rocking":
-                mbs.SetObjectParameter(el.connector, "activeConnector", True)
+            mbs.SetObjectParameter(el.connector, "activeConnector", True)
 
     def update_friction_limits(self) -> None:
         """Friction limits from the current normal forces (lagged): wedges mu Q / (tan a -+ mu)

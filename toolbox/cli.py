@@ -27,7 +27,10 @@ def _parser() -> argparse.ArgumentParser:
             sp.add_argument("-o", "--output", help="results file (.h5)")
             sp.add_argument("-q", "--quiet", action="store_true", help="no progress output")
 
-    common(sub.add_parser("run", help="simulate one crossing and write an HDF5 results file"))
+    sp = sub.add_parser("run", help="simulate one crossing and write an HDF5 results file")
+    common(sp)
+    sp.add_argument("--from", dest="from_file", nargs=2, metavar=("FILE.h5", "RUN"),
+                    help="rerun run RUN of a results file from its stored configuration (CONFIG and --set then apply on top)")
     sp = sub.add_parser("modes", help="natural frequencies and mode labels of the span")
     common(sp, output=False)
     sp.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -56,7 +59,27 @@ def main(argv=None) -> int:
 
 def _case(args):
     from bridgetrain.case import Case
+    if getattr(args, "from_file", None):
+        from bridgetrain.config import merge, parse_toml_text, read_toml
+        from bridgetrain.hdf5io import open_results
+        path, run = args.from_file
+        with open_results(path) as f:
+            if run not in f["runs"]:
+                raise ConfigError("--from", f"{path} {run}", "a run of the file: " + ", ".join(f["runs"]))
+            raw = parse_toml_text(f["runs"][run]["config"][()].decode(), f"{path}:{run}")
+        if args.config:
+            raw = merge(raw, read_toml(args.config))
+        return Case.from_dict(raw).with_changes(_overrides(args.set)) if args.set else Case.from_dict(raw)
     return Case.from_toml(args.config, args.set)
+
+
+def _overrides(texts):
+    from bridgetrain.config import parse_override
+    out = {}
+    for text in texts:
+        section, key, value = parse_override(text)
+        out[f"{section}.{key}"] = value
+    return out
 
 
 def _output(args, default_stem: str):

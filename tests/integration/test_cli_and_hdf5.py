@@ -141,3 +141,14 @@ def test_interrupted_writer_keeps_finished_runs(tmp_path, short_case):
     with open_results(tmp_path / "s.h5") as f:
         assert not f.attrs["complete"]
         assert "run" in f["runs"] and f["summary/run"].shape == (1,)
+
+
+def test_run_from_a_results_file_reproduces_the_run(tmp_path):
+    first = tmp_path / "a.h5"
+    assert main(["run", "--set", "solver.end_time=0.5", "--set", 'motion.speed="70 km/h"', "-o", str(first), "-q"]) == 0
+    again = tmp_path / "b.h5"
+    assert main(["run", "--from", str(first), "run", "-o", str(again), "-q"]) == 0
+    with h5py.File(first) as f, h5py.File(again) as g:
+        np.testing.assert_array_equal(f["runs/run/bridge/midspan/displacement"][()], g["runs/run/bridge/midspan/displacement"][()])
+        assert f["runs/run/config"][()] == g["runs/run/config"][()]
+    assert main(["run", "--from", str(first), "nope", "-o", str(tmp_path / "c.h5"), "-q"]) == 2

@@ -98,11 +98,12 @@ def _cmd_run(args) -> int:
     if not args.quiet:
         from tqdm import tqdm
         end = case.end_time()
-        bar = tqdm(total=round(end, 3), unit="s sim", desc="run", bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
+        bar = tqdm(total=end, unit="s sim", desc="run", bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
 
     def progress(t, state={"last": 0.0}):
         if t - state["last"] >= 0.05 or t >= end - 1e-9:
-            bar.update(round(t - state["last"], 6))
+            bar.n = min(t, end)  # simulated time so far, never past the end
+            bar.refresh()
             state["last"] = t
 
     result = run(case, name="run", progress=progress if bar else None)

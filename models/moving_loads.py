@@ -15,6 +15,16 @@ from __future__ import annotations
 import numpy as np
 
 
+def add_equivalent_loads(geometry, x, y, z, force, forces, moments) -> None:
+    """Add point forces ``force`` (n, 3) [N] acting at (x, y, z) [m] (z from the span axis) to
+    ``forces``/``moments`` (N, 3) as their statically equivalent force and moment M = r x F at the
+    reference point of the segment carrying each x (r from that point)."""
+    seg = geometry.segment_of(x)
+    r = np.column_stack([x - geometry.x_ref[seg], np.broadcast_to(y, x.shape), np.broadcast_to(z, x.shape)])
+    np.add.at(forces, seg, force)
+    np.add.at(moments, seg, np.cross(r, force))
+
+
 def segment_loads(x_axles: np.ndarray, loads: np.ndarray, geometry, eccentricity: float = 0.0):
     """Force (N, 3) [N] and moment (N, 3) [N m] at the N segment reference points.
 
@@ -32,8 +42,18 @@ def segment_loads(x_axles: np.ndarray, loads: np.ndarray, geometry, eccentricity
     if not np.any(on):
         return forces, moments
     x, p = x_axles[on], loads[on]
-    seg = geometry.segment_of(x)
-    np.add.at(forces[:, 2], seg, -p)
-    np.add.at(moments[:, 0], seg, -p * eccentricity)
-    np.add.at(moments[:, 1], seg, p * (x - geometry.x_ref[seg]))
+    force = np.column_stack([np.zeros(x.size), np.zeros(x.size), -p])
+    add_equivalent_loads(geometry, x, eccentricity, 0.0, force, forces, moments)
     return forces, moments
+
+
+def write_segment_loads(mbs, handles, forces: np.ndarray, moments: np.ndarray, previous=None) -> np.ndarray:
+    """Write per-segment force (N, 3) [N] and moment (N, 3) [N m] to the span's load slots: the
+    segments loaded now or in ``previous`` (a boolean mask; None = all). Returns the mask of the
+    segments loaded now."""
+    active = np.any(forces != 0.0, axis=1) | np.any(moments != 0.0, axis=1)
+    rows = range(forces.shape[0]) if previous is None else np.flatnonzero(active | previous)
+    for i in rows:
+        mbs.SetLoadParameter(handles.force_loads[i], "loadVector", forces[i].tolist())
+        mbs.SetLoadParameter(handles.torque_loads[i], "loadVector", moments[i].tolist())
+    return active

@@ -11,13 +11,14 @@ from __future__ import annotations
 
 from bridgetrain.errors import ConfigError
 from bridgetrain.models import presets
+from bridgetrain.models.trains import G_STANDARD
 import math
 
 from bridgetrain.models.vehicle import (BodySpec, ConnectionSpec, FrictionElementSpec, GapElementSpec, VehicleSpec,
                                         WheelSpec)
 from bridgetrain.models.wheel_rail import linear_law_from_preset
 
-G = 9.80665  # m s-2, for the static wheel load of the contact linearisation
+G = G_STANDARD  # m s-2, for the static wheel load of the contact linearisation
 
 
 def wagon_preset_data(name: str) -> dict:

@@ -50,22 +50,21 @@ class ProfileContactTable:
     flange_clearance: float   # m, first shift with flange contact
     kh_left: np.ndarray = None  # N/m^1.5, Hertz constant of the left wheel's contact (local curvatures)
 
-    def hertz_constants(self, u: float) -> tuple[float, float]:
-        """Hertz constants K_h [N/m^1.5] of the left and right wheel contacts at shift u [m]."""
-        return float(np.interp(u, self.shifts, self.kh_left)), float(np.interp(-u, self.shifts, self.kh_left))
+    def hertz_constants(self, u):
+        """Hertz constants K_h [N/m^1.5] of the left and right wheel contacts at shift(s) u [m]."""
+        return np.interp(u, self.shifts, self.kh_left), np.interp(-np.asarray(u), self.shifts, self.kh_left)
 
-    def secant_conicity(self, u: float) -> float:
-        """dr(u) / (2 u) [-] (the tangent at 0.05 mm for smaller shifts)."""
-        uu = u if abs(u) > 5e-5 else 5e-5
-        return float(np.interp(uu, self.shifts, self.dr) / (2 * uu))
+    def secant_conicity(self, u):
+        """dr(u) / (2 u) [-] (the tangent at 0.05 mm for smaller shifts); u [m], scalar or array."""
+        uu = np.where(np.abs(u) > 5e-5, u, 5e-5)
+        return np.interp(uu, self.shifts, self.dr) / (2 * uu)
 
-    def tread_angles(self, u: float) -> tuple[float, float]:
-        """Contact angles of the left and right wheel [rad], limited to the tread (the flange is
-        the stop element's)."""
-        a_left = float(np.interp(u, self.shifts, self.angle_left))
-        a_right = float(np.interp(-u, self.shifts, self.angle_left))
-        lim = FLANGE_ANGLE
-        return float(np.clip(a_left, -lim, lim)), float(np.clip(a_right, -lim, lim))
+    def tread_angles(self, u):
+        """Contact angles of the left and right wheel [rad] at shift(s) u [m], limited to the
+        tread (beyond FLANGE_ANGLE the flange stop element takes over)."""
+        a_left = np.interp(u, self.shifts, self.angle_left)
+        a_right = np.interp(-np.asarray(u), self.shifts, self.angle_left)
+        return np.clip(a_left, -FLANGE_ANGLE, FLANGE_ANGLE), np.clip(a_right, -FLANGE_ANGLE, FLANGE_ANGLE)
 
     def equivalent_conicity(self, amplitude: float) -> float:
         """Equivalent conicity [-] by harmonic linearisation at amplitude [m]."""
@@ -109,27 +108,33 @@ def hertz_constants_along(rail: np.ndarray, tape_circle: float, u, y_contact, r0
     return np.array(out)
 
 
-def she_saturation(f_linear: float, mu_n: float) -> float:
+def _saturation(f_linear, mu_n, law, small):
+    """F_sat / F_lin for e = |F_lin| / (mu N) by the dimensionless ``law`` (F_sat / (mu N) as a
+    function of e); ``small`` for e -> 0; 0 where mu N <= 0. Scalars or arrays."""
+    f = np.abs(np.asarray(f_linear, dtype=float))
+    m = np.asarray(mu_n, dtype=float)
+    positive = m > 0
+    e = f / np.where(positive, m, 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.where(e > 1e-9, law(e) / np.maximum(e, 1e-300), small)
+    out = np.where(positive, out, 0.0)
+    return float(out) if out.ndim == 0 else out
+
+
+def she_saturation(f_linear, mu_n):
     """Shen-Hedrick-Elkins factor F_sat / F_lin [-] for a linear creep force F_lin [N] and
-    friction limit mu N [N]."""
-    if mu_n <= 0:
-        return 0.0
-    e = abs(f_linear) / mu_n
-    if e < 1e-9:
-        return 1.0
-    sat = (e - e * e / 3 + e ** 3 / 27) if e < 3 else 1.0
-    return sat / e
+    friction limit mu N [N]: F_sat = mu N (e - e^2/3 + e^3/27) for e < 3, else mu N."""
+    return _saturation(f_linear, mu_n, lambda e: np.where(e < 3, e - e * e / 3 + e ** 3 / 27, 1.0), 1.0)
 
 
-def polach_saturation(f_linear: float, mu_n: float, k_a: float = 1.0, k_s: float = 1.0) -> float:
+def polach_saturation(f_linear, mu_n, k_a: float = 1.0, k_s: float = 1.0):
     """Polach (2000) factor F_sat / F_lin [-]: F = (2 mu N / pi) (k_A e / (1 + (k_A e)^2) +
     arctan(k_S e)) with the gradient e = pi F_lin / (4 mu N) (so that F -> F_lin for small creep
     when k_A = k_S = 1); k_A, k_S reduce the adhesion and slip areas (1 = Polach 1999 basic form)."""
-    if mu_n <= 0:
-        return 0.0
-    e_lin = abs(f_linear) / mu_n
-    if e_lin < 1e-9:
-        return 0.5 * (k_a + k_s)
-    eps = np.pi * e_lin / 4
-    f = (2 / np.pi) * (k_a * eps / (1 + (k_a * eps) ** 2) + np.arctan(k_s * eps))
-    return float(f / e_lin)
+    def law(e):
+        eps = np.pi * e / 4
+        return (2 / np.pi) * (k_a * eps / (1 + (k_a * eps) ** 2) + np.arctan(k_s * eps))
+    return _saturation(f_linear, mu_n, law, 0.5 * (k_a + k_s))
+
+
+SATURATION = {"SHE": she_saturation, "Polach": polach_saturation}

@@ -292,7 +292,8 @@ def _check_profile(track: dict) -> None:
 
 def _cross_checks(cfg: dict) -> None:
     b, s = cfg["bridge"], cfg["solver"]
-    n0 = math.pi / (2 * b["length"] ** 2) * math.sqrt(b["EI_vertical"] / b["mass_per_length"])
+    from bridgetrain.models.span import SpanParameters
+    n0 = SpanParameters.from_config(b).euler_bernoulli_vertical(1)
     h_max = 1.0 / (100.0 * n0)
     if s["time_step"] > h_max:
         raise ConfigError("solver.time_step", s["time_step"],

@@ -101,7 +101,7 @@ class MultibodyTrain:
     def after_assemble(self):
         track = self.case.config["track"]
         self.updater = ContactUpdater(self.mbs, self.span, self.h, self.case.motion, self.rail_height, self.ecc,
-                                      self.case.config["solver"]["time_step"], track["profile_x"], track["profile_z"])
+                                      track["profile_x"], track["profile_z"])
         self.updater.mu = self.case.config["nonlinear"]["wheel_rail_friction"]
         self.updater.creep_law = self.case.config["nonlinear"]["creep_law"]
         self.updater.set_camber(*span_dead_load_shape(self.case))

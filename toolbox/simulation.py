@@ -17,7 +17,7 @@ from bridgetrain import config as cfg
 from bridgetrain import exudyn_adapter as xa
 from bridgetrain.case import Case
 from bridgetrain.errors import SolverError
-from bridgetrain.models.moving_loads import segment_loads
+from bridgetrain.models.moving_loads import segment_loads, write_segment_loads
 from bridgetrain.nonlinear.friction import initialise_sticking
 from bridgetrain.models.span import add_span, span_geometry
 from bridgetrain.models.supports import (add_bearing_friction, add_bearings, default_bearings,
@@ -60,10 +60,7 @@ def build_span_model(case: Case, gravity: bool = True) -> SpanModel:
 
 def apply_segment_loads(model: SpanModel, forces: np.ndarray, moments: np.ndarray) -> None:
     """Write per-segment force (N,3) [N] and moment (N,3) [N m] to the span's load slots."""
-    mbs, h = model.mbs, model.handles
-    for i in range(forces.shape[0]):
-        mbs.SetLoadParameter(h.force_loads[i], "loadVector", forces[i].tolist())
-        mbs.SetLoadParameter(h.torque_loads[i], "loadVector", moments[i].tolist())
+    write_segment_loads(model.mbs, model.handles, forces, moments)
 
 
 class _MovingForces:
@@ -82,12 +79,8 @@ class _MovingForces:
 
     def apply(self, t: float) -> None:
         f, m = self.loads_at(t)
-        active = f[:, 2] != 0.0
-        mbs, h = self.model.mbs, self.model.handles
-        for i in np.flatnonzero(active | self.loaded):  # only segments that carry or carried load
-            mbs.SetLoadParameter(h.force_loads[i], "loadVector", f[i].tolist())
-            mbs.SetLoadParameter(h.torque_loads[i], "loadVector", m[i].tolist())
-        self.loaded = active
+        # only segments that carry or carried load are written
+        self.loaded = write_segment_loads(self.model.mbs, self.model.handles, f, m, self.loaded)
 
     def __call__(self, mbs, t):
         self.apply(t)

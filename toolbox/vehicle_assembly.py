@@ -24,7 +24,9 @@ import numpy as np
 import exudyn.itemInterface as ei
 
 from bridgetrain import exudyn_adapter as xa
+from bridgetrain.models.moving_loads import add_equivalent_loads, write_segment_loads
 from bridgetrain.models.train_builder import PointContactLaw
+from bridgetrain.nonlinear.profile_contact import SATURATION
 
 
 @dataclass
@@ -166,8 +168,8 @@ class ContactUpdater:
     """The once-per-step vectorised update of the moving contact and the driven bodies."""
 
     def __init__(self, mbs, span_model, handles: VehicleHandles, motion, rail_height: float, eccentricity: float,
-                 time_step: float, profile_x=None, profile_z=None):
-        self.mbs, self.h, self.motion, self.dt = mbs, handles, motion, time_step
+                 profile_x=None, profile_z=None):
+        self.mbs, self.h, self.motion = mbs, handles, motion
         geo = span_model.geometry
         self.geo, self.length = geo, float(geo.x_ref[-1])
         self.seg_bodies = np.array(span_model.handles.bodies, dtype=int)
@@ -249,20 +251,12 @@ class ContactUpdater:
         on = (x > 0.0) & (x < self.length) & ((fy != 0.0) | (fz != 0.0))
         if not np.any(on):
             return
-        seg = self.geo.segment_of(x[on])
-        dx, yy, zz = x[on] - self.geo.x_ref[seg], y[on], self.zr
-        F = np.column_stack([np.zeros(seg.size), fy[on], fz[on]])
-        r = np.column_stack([dx, yy, np.full(seg.size, zz)])
-        np.add.at(self.seg_forces, seg, F)
-        np.add.at(self.seg_moments, seg, np.cross(r, F))
+        force = np.column_stack([np.zeros(on.sum()), fy[on], fz[on]])
+        add_equivalent_loads(self.geo, x[on], y[on], self.zr, force, self.seg_forces, self.seg_moments)
 
     def flush_rail_loads(self) -> None:
-        mbs, sh = self.mbs, self.span_model.handles
-        active = np.any(self.seg_forces != 0.0, axis=1)
-        for i in np.flatnonzero(active | self.profile_loaded):
-            mbs.SetLoadParameter(sh.force_loads[i], "loadVector", self.seg_forces[i].tolist())
-            mbs.SetLoadParameter(sh.torque_loads[i], "loadVector", self.seg_moments[i].tolist())
-        self.profile_loaded = active
+        self.profile_loaded = write_segment_loads(self.mbs, self.span_model.handles, self.seg_forces,
+                                                  self.seg_moments, self.profile_loaded)
         self.seg_forces[:] = 0.0
         self.seg_moments[:] = 0.0
 
@@ -285,22 +279,13 @@ class ContactUpdater:
         e0 = np.array([law.contact_half_spacing for law in laws])
         r0 = np.array([law.wheel_radius for law in laws])
         q0 = np.array([law.static_wheel_load for law in laws])
-        uu = np.where(np.abs(u) > 5e-5, u, 5e-5)
-        secant = np.interp(uu, table.shifts, table.dr) / (2 * uu)
+        secant = table.secant_conicity(u)
         n_mean = 0.5 * (n_left + n_right)
         n_mean = np.where(n_mean > 0.0, n_mean, q0)  # before the static solution: the nominal load
         f_wheel = 0.5 * np.hypot(fy, mz / e0)
-        e = f_wheel / (self.mu * n_mean)
-        if self.creep_law == "Polach":  # same law as nonlinear.profile_contact.polach_saturation, vectorised
-            eps = np.pi * e / 4
-            sat = (2 / np.pi) * (eps / (1 + eps * eps) + np.arctan(eps))
-        else:                           # Shen-Hedrick-Elkins, as profile_contact.she_saturation
-            sat = np.where(e < 3, e - e * e / 3 + e ** 3 / 27, 1.0)
-        factor = np.where(e > 1e-9, sat / np.maximum(e, 1e-300), 1.0)
-        lim = np.radians(60.0)
+        factor = SATURATION[self.creep_law](f_wheel, self.mu * n_mean)
         # Hertz with local curvatures, in series with the track: tangent stiffness at the current load
-        kh_left = np.interp(u, table.shifts, table.kh_left)
-        kh_right = np.interp(-u, table.shifts, table.kh_left)
+        kh_left, kh_right = table.hertz_constants(u)
         k_new = h.wheel_stiffness.copy()
         for kh, idx, n_w in ((kh_left, wl, n_left), (kh_right, wr, n_right)):
             # before the static solution the loads are not known: the static wheel load; later a
@@ -315,8 +300,7 @@ class ContactUpdater:
         if np.any(changed_k):
             h.wheel_stiffness = np.where(changed_k, k_new, h.wheel_stiffness)
             h.stiffness_history.append((self.mbs.systemData.GetTime(), h.wheel_stiffness.copy()))
-        a_left = np.clip(np.interp(u, table.shifts, table.angle_left), -lim, lim)
-        a_right = np.clip(np.interp(-u, table.shifts, table.angle_left), -lim, lim)
+        a_left, a_right = table.tread_angles(u)
         f_tread = n_left * np.tan(a_left) - n_right * np.tan(a_right)
         for k, (obj, law) in enumerate(zip(objs, laws)):
             K, D = self.creep_base(law, speed)

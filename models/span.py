@@ -147,11 +147,11 @@ def span_damping(p: SpanParameters) -> tuple[float, float, float, float]:
 
 @dataclass
 class SpanHandles:
-    """Exudyn indices of the span's items, in segment order."""
+    """System indices of the span's items, in segment order."""
 
     nodes: list = field(default_factory=list)
     bodies: list = field(default_factory=list)
-    ref_markers: list = field(default_factory=list)   # rigid markers at the reference points
+    ref_markers: list = field(default_factory=list)   # frames at the reference points
     links: list = field(default_factory=list)
     dampers: list = field(default_factory=list)       # mass-proportional Rayleigh dampers
     force_loads: list = field(default_factory=list)
@@ -160,45 +160,35 @@ class SpanHandles:
     ground_marker: int = -1
 
 
-def add_span(mbs, p: SpanParameters, geometry: SpanGeometry, gravity: float) -> SpanHandles:
-    """Add segments, links, Rayleigh dampers, gravity and (zero) load slots to an Exudyn system.
-
-    Nodes are Tait-Bryan (Rxyz) rigid-body nodes: the span's rotations are small, so the
-    singularity at +/-90 deg is far away and no Euler-parameter constraint is needed.
-    """
-    import exudyn.itemInterface as ei
-
+def add_span(system, p: SpanParameters, geometry: SpanGeometry, gravity: float) -> SpanHandles:
+    """Add segments, links, Rayleigh dampers, gravity and (zero) load slots to a system
+    (toolbox/system.py): one rigid body per segment, a 6-DOF spring-damper K = link_stiffness,
+    D = beta K at every cut, alpha M to ground at every reference point."""
     h = SpanHandles()
-    h.ground = mbs.AddObject(ei.ObjectGround())
-    h.ground_marker = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=h.ground, localPosition=[0, 0, 0]))
+    h.ground = system.add_ground()
+    h.ground_marker = system.add_frame(h.ground, [0, 0, 0])
     alpha, beta, _, _ = span_damping(p)
     for i, x in enumerate(geometry.x_ref):
         J = geometry.inertias[i]
-        node = mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[float(x), 0, 0, 0, 0, 0]))
-        body = mbs.AddObject(ei.ObjectRigidBody(
-            nodeNumber=node, mass=float(geometry.masses[i]),
-            inertia=[J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
-            centerOfMass=[float(geometry.com_offsets[i]), 0.0, 0.0]))
-        marker = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body, localPosition=[0, 0, 0]))
+        node, body = system.add_rigid_body([float(x), 0, 0], float(geometry.masses[i]),
+                                           [J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]],
+                                           center_of_mass=[float(geometry.com_offsets[i]), 0.0, 0.0])
+        marker = system.add_frame(body, [0, 0, 0])
         h.nodes.append(node)
         h.bodies.append(body)
         h.ref_markers.append(marker)
         if gravity:
-            mmass = mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=body))
-            mbs.AddLoad(ei.LoadMassProportional(markerNumber=mmass, loadVector=[0, 0, -gravity]))
-        h.force_loads.append(mbs.AddLoad(ei.LoadForceVector(markerNumber=marker, loadVector=[0, 0, 0])))
-        h.torque_loads.append(mbs.AddLoad(ei.LoadTorqueVector(markerNumber=marker, loadVector=[0, 0, 0])))
+            system.add_gravity(body, gravity)
+        h.force_loads.append(system.add_force(marker))
+        h.torque_loads.append(system.add_torque(marker))
         if alpha > 0:
             # mass-proportional part alpha*M, lumped at the reference point
-            gmark = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=h.ground, localPosition=[float(x), 0, 0]))
+            gmark = system.add_frame(h.ground, [float(x), 0, 0])
             c = alpha * np.diag([geometry.masses[i]] * 3 + list(np.diag(J)))
-            h.dampers.append(mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
-                markerNumbers=[gmark, marker], stiffness=np.zeros((6, 6)), damping=c,
-                )))
+            h.dampers.append(system.add_spring_damper(gmark, marker, np.zeros((6, 6)), c))
     K = link_stiffness(p, geometry.d)
     for i in range(len(geometry.x_ref) - 1):
-        m0 = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=h.bodies[i], localPosition=[geometry.d / 2, 0, 0]))
-        m1 = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=h.bodies[i + 1], localPosition=[-geometry.d / 2, 0, 0]))
-        h.links.append(mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
-            markerNumbers=[m0, m1], stiffness=K, damping=beta * K)))
+        m0 = system.add_frame(h.bodies[i], [geometry.d / 2, 0, 0])
+        m1 = system.add_frame(h.bodies[i + 1], [-geometry.d / 2, 0, 0])
+        h.links.append(system.add_spring_damper(m0, m1, K, beta * K))
     return h

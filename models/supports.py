@@ -50,18 +50,25 @@ def default_bearings(p) -> list[Bearing]:
 
 @dataclass
 class BearingHandles:
-    """Exudyn objects of one bearing: the constraint (rigid axes) and/or the spring (elastic axes),
+    """System objects of one bearing: the joint (rigid axes) and/or the springs (elastic axes),
     each with the name of its force output and the sign that turns it into the force on the span.
     The ground marker frame is the global frame, so the joint's local force is global."""
 
     bearing: Bearing
-    objects: list  # (object index, output variable name, sign)
+    objects: list  # [BearingObject]
 
 
-def add_bearings(mbs, span_handles, geometry, bearings) -> list[BearingHandles]:
+@dataclass(frozen=True)
+class BearingObject:
+    """One system object of a bearing, its force output and the sign giving the force on the span."""
+
+    index: int
+    output: str
+    sign: float
+
+
+def add_bearings(system, span_handles, geometry, bearings) -> list[BearingHandles]:
     """Add the bearings between ground and the end segments."""
-    import exudyn.itemInterface as ei
-
     out = []
     length = float(geometry.x_ref[-1])
     for br in bearings:
@@ -71,19 +78,14 @@ def add_bearings(mbs, span_handles, geometry, bearings) -> list[BearingHandles]:
         objs = []
         rigid = [1 if k == 0.0 else 0 for k in br.axes]
         if any(rigid):
-            mg = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=span_handles.ground, localPosition=[x, br.y, br.z]))
-            mb = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body, localPosition=local))
-            o = mbs.AddObject(ei.ObjectJointGeneric(markerNumbers=[mg, mb], constrainedAxes=rigid + [0, 0, 0],
-                                                    ))
-            objs.append((o, "ForceLocal", -1.0))
+            mg = system.add_frame(span_handles.ground, [x, br.y, br.z])
+            mb = system.add_frame(body, local)
+            objs.append(BearingObject(system.add_joint(mg, mb, rigid + [0, 0, 0]), "ForceLocal", -1.0))
         springs = [k if (k is not None and k > 0) else 0.0 for k in br.axes]
         if any(springs):
-            mg = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=span_handles.ground, localPosition=[x, br.y, br.z]))
-            mb = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=body, localPosition=local))
-            o = mbs.AddObject(ei.ObjectConnectorCartesianSpringDamper(
-                markerNumbers=[mg, mb], stiffness=springs, damping=[0.0, 0.0, 0.0],
-                ))
-            objs.append((o, "Force", -1.0))
+            mg = system.add_point(span_handles.ground, [x, br.y, br.z])
+            mb = system.add_point(body, local)
+            objs.append(BearingObject(system.add_cartesian_spring(mg, mb, springs), "Force", -1.0))
         out.append(BearingHandles(br, objs))
     return out
 
@@ -93,46 +95,7 @@ def restrained_axes(bearings) -> np.ndarray:
     return np.array([[a is not None for a in b.axes] for b in bearings])
 
 
-def add_bearing_friction(mbs, span_handles, geometry, bearing_handles, mu: float):
-    """Sliding (or roller) bearings at the free end: a stick-slip friction element along x at each
-    vertical bearing of end B, limit mu N with N that bearing's current vertical reaction
-    (written once per step by ``update_bearing_friction``). Returns [(element, bearing handle)].
-
-    The elements are inactive for the static solution (the free end finds its dead-load position
-    free in x, as a sliding bearing does when the span is erected and its own weight comes on)
-    and are switched on, sticking at that state, by ``activate_bearing_friction``: were they
-    active, the static solution would hold the chain's dead-load shortening (micrometres) in the
-    stiff bristles, a stored force of tens of kN that the first step releases."""
-    from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
-
-    out = []
-    length = float(geometry.x_ref[-1])
-    body = span_handles.bodies[-1]
-    at_b = [bh for bh in bearing_handles if bh.bearing.end == 1 and bh.bearing.axes[2] is not None]
-    n_estimate = 0.5 * float(geometry.masses.sum()) * 9.81 / max(len(at_b), 1)  # dead load, until updated
-    for bh in at_b:
-        br = bh.bearing
-        spec = FrictionSpec(limit=mu * n_estimate, sticking_stiffness=1e10, sticking_damping=1e7)
-        el = add_friction(mbs, span_handles.ground, body, [length, br.y, br.z], [0.0, br.y, br.z], [1, 0, 0], spec)
-        mbs.SetObjectParameter(el.connector, "activeConnector", False)
-        out.append((el, bh, mu))
-    return out
-
-
-def activate_bearing_friction(mbs, frictions) -> None:
-    """After the static solution: the bearing friction elements act, sticking at the current state."""
-    from bridgetrain.nonlinear.friction import initialise_sticking
-
-    for el, _, _ in frictions:
-        mbs.SetObjectParameter(el.connector, "activeConnector", True)
-    initialise_sticking(mbs, [el for el, _, _ in frictions])
-
-
-def update_bearing_friction(mbs, frictions) -> None:
-    """Friction limits mu |N| from the bearings' current vertical reactions (lagged one step)."""
-    import exudyn as exu
-    from bridgetrain.nonlinear.friction import set_friction_limit
-
-    for el, bh, mu in frictions:
-        n = sum(abs(np.asarray(mbs.GetObjectOutput(o, getattr(exu.OutputVariableType, var)))[2]) for o, var, _ in bh.objects)
-        set_friction_limit(mbs, el, mu * n)
+def bearing_reaction(system, handles: BearingHandles) -> np.ndarray:
+    """Current force [N] of one bearing on the span, global x, y, z."""
+    return sum((o.sign * np.asarray(system.output(o.index, o.output), dtype=float) for o in handles.objects),
+               np.zeros(3))

@@ -9,6 +9,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
+from bridgetrain.errors import ConfigError
+
 from bridgetrain.models.vehicle import BodySpec, ConnectionSpec, GapElementSpec, VehicleSpec, WheelSpec
 from bridgetrain.models.wagon import coupler_params, first_axle_offset, wagon_length, wagon_spec
 
@@ -93,3 +97,35 @@ def freight_train_spec(train: dict, start_position: float, nonlinear: dict | Non
             couplers.append(name)
     spec.driven = [f"w01.ws{i}" for i in range(1, 5)]
     return spec, couplers
+
+
+MAX_STATIC_WHEEL_LOAD = 250e3  # N, upper end of the linear contact law's calibration (Hertz/Kalker tables)
+
+
+def vehicle_spec(config: dict):
+    """(VehicleSpec, coupler names) of a resolved configuration's train."""
+    tr, start = config["train"], config["motion"]["start_position"]
+    if tr["kind"] == "sprung-mass":
+        return sprung_mass_spec(tr, start), []
+    if tr["kind"] == "wheelset":
+        return wheelset_spec(tr, start), []
+    return freight_train_spec(tr, start, config.get("nonlinear"))
+
+
+def check_vehicle(config: dict, spec) -> None:
+    """Bad input found before solving (called while the configuration is validated): wheel
+    loads outside the contact law's range, a time step too large for the wheel-rail contact."""
+    h = config["solver"]["time_step"]
+    masses = {b.name: b.mass for b in spec.bodies}
+    for w in spec.wheels:
+        law = spec.laws[w.name]
+        q0 = getattr(law, "static_wheel_load", None)
+        if q0 is not None and not 5e3 <= q0 <= MAX_STATIC_WHEEL_LOAD:
+            raise ConfigError("train.wagon", config["train"]["wagon"],
+                              f"static wheel loads of 5 .. {MAX_STATIC_WHEEL_LOAD / 1e3:g} kN for the linear contact law "
+                              f"(this vehicle: {q0 / 1e3:.1f} kN)")
+        n_wheels = sum(1 for v in spec.wheels if v.body == w.body)
+        f = np.sqrt(n_wheels * law.normal_stiffness / masses[w.body]) / (2 * np.pi)
+        if h > 1.0 / (8.0 * f):
+            raise ConfigError("solver.time_step", h, f"at most {1 / (8 * f):.3g} s = 1/(8 f_contact) for the "
+                              f"wheel-rail contact of {w.body} (f_contact = {f:.3g} Hz)")

@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from bridgetrain.errors import ParameterError
-from bridgetrain.nonlinear.coordinate_element import add_coordinate_element
 
 
 @dataclass(frozen=True)
@@ -33,28 +32,15 @@ class FrictionSpec:
             raise ParameterError("friction.sticking_stiffness", self.sticking_stiffness, "a number > 0")
 
 
-def add_friction(mbs, body0: int, body1: int, local0, local1, axis, spec: FrictionSpec, rotation: bool = False,
+def add_friction(system, body0: int, body1: int, local0, local1, axis, spec: FrictionSpec, rotation: bool = False,
                  stops=None):
-    """Add a stick-slip friction element between two body points along ``axis`` (body 0 axes).
-
-    Exudyn decides at assembly whether the element has friction at all: the limit it is built
-    with must be > 0 (1e-6 N stands in for 0) for the bristle state to exist. ``stops`` (a
-    nonlinear.gap.GapSpec) adds limit stops to the same element: a joint with clearance and
-    friction in one C++ element."""
-    extra = {}
-    if stops is not None:
-        extra = dict(useLimitStops=True, limitStopsLower=stops.lower, limitStopsUpper=stops.upper,
-                     limitStopsStiffness=stops.stop_stiffness, limitStopsDamping=stops.stop_damping)
-    return add_coordinate_element(
-        mbs, body0, body1, local0, local1, axis, rotation=rotation, stiffness=spec.spring, **extra,
-        dynamicFrictionForce=max(spec.limit, 1e-6),
-        stickingStiffness=spec.sticking_stiffness, stickingDamping=spec.sticking_damping,
-        frictionProportionalZone=0.0, exponentialDecayStatic=1e-3)
-
-
-def set_friction_limit(mbs, element, limit: float) -> None:
-    """Write a new friction limit mu N [N] (once per step, from the current normal force)."""
-    mbs.SetObjectParameter(element.connector, "dynamicFrictionForce", float(max(limit, 0.0)))
+    """Add a stick-slip friction element between two body points along ``axis`` (body 0 axes)
+    to a system (toolbox/system.py). ``stops`` (a nonlinear.gap.GapSpec) adds limit stops to the
+    same element: a joint with clearance and friction in one C++ element."""
+    gap = None if stops is None else (stops.lower, stops.upper, stops.stop_stiffness, stops.stop_damping)
+    return system.add_coordinate_element(body0, body1, local0, local1, axis, rotation=rotation, spring=spec.spring,
+                                         stops=gap, friction=(spec.limit, spec.sticking_stiffness,
+                                                              spec.sticking_damping))
 
 
 def centre_plate_torque(mu: float, normal_force: float, radius: float) -> float:
@@ -68,21 +54,3 @@ def wedge_friction_force(mu: float, spring_force: float, angle: float, compressi
     import math
     t = math.tan(angle)
     return mu * spring_force / (t - mu) if compression else mu * spring_force / (t + mu)
-
-
-def initialise_sticking(mbs, elements) -> None:
-    """Start each friction element sticking at its current relative coordinate (call after the
-    static solution): the bristle state otherwise starts at 0 and the first step would see the
-    whole static deflection as a bristle stretch."""
-    import exudyn as exu
-    import numpy as np
-
-    if not elements:
-        return
-    initial = exu.ConfigurationType.Initial
-    data = np.array(mbs.systemData.GetDataCoordinates(configuration=initial), dtype=float)
-    for el in elements:
-        idx = mbs.systemData.GetNodeLTGData(el.data_node)
-        data[idx[0]] = 0.0  # stick
-        data[idx[1]] = float(mbs.GetObjectOutput(el.connector, exu.OutputVariableType.Displacement))
-    mbs.systemData.SetDataCoordinates(data.tolist(), configuration=initial)

@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from bridgetrain.errors import ParameterError
-from bridgetrain.nonlinear.coordinate_element import add_coordinate_element
 
 
 @dataclass(frozen=True)
@@ -46,9 +45,7 @@ class GapSpec:
         return f
 
 
-def add_gap(mbs, body0: int, body1: int, local0, local1, axis, spec: GapSpec):
-    """Add a gap element between two body points along ``axis`` (body 0 axes)."""
-    return add_coordinate_element(
-        mbs, body0, body1, local0, local1, axis, stiffness=spec.spring, useLimitStops=True,
-        limitStopsLower=spec.lower, limitStopsUpper=spec.upper,
-        limitStopsStiffness=spec.stop_stiffness, limitStopsDamping=spec.stop_damping)
+def add_gap(system, body0: int, body1: int, local0, local1, axis, spec: GapSpec):
+    """Add a gap element between two body points along ``axis`` (body 0 axes) to a system."""
+    return system.add_coordinate_element(body0, body1, local0, local1, axis, spring=spec.spring,
+                                         stops=(spec.lower, spec.upper, spec.stop_stiffness, spec.stop_damping))

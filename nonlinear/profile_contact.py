@@ -164,3 +164,15 @@ def polach_saturation(f_linear, mu_n, k_a: float = 1.0, k_s: float = 1.0):
 
 
 SATURATION = {"SHE": she_saturation, "Polach": polach_saturation}
+
+
+def table_from_config(config: dict) -> ProfileContactTable:
+    """The profile law's contact table of a resolved configuration (gauge, the wagon's
+    back-to-back and tape-circle offset, the [nonlinear] profile keys)."""
+    from bridgetrain.models.presets import wagon_preset
+
+    nl = config["nonlinear"]
+    bogie = wagon_preset(config["train"]["wagon"])["bogie"]
+    return profile_contact_table(config["track"]["gauge"], bogie["back_to_back"], bogie["tape_circle_offset"],
+                                 nl["wheel_profile"], nl["rail_profile"], nl["rail_inclination"],
+                                 nl["wheel_profile_file"], nl["rail_profile_file"])

@@ -1,2 +1,12 @@
 """Version of the bridgetrain package (single source, read by setup.cfg)."""
 __version__ = "0.1.0"
+
+
+def exudyn_version() -> str:
+    """Installed Exudyn version, read from the package metadata (importing Exudyn is not needed)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("exudyn")
+    except PackageNotFoundError:
+        return "not installed"

@@ -100,7 +100,7 @@ class Case:
         if s["end_time"] > 0:
             return s["end_time"]
         if self.config["motion"]["driving"] == "forces":
-            from bridgetrain.longitudinal import nominal_motion
+            from bridgetrain.models.longitudinal import nominal_motion
             t, _, _ = nominal_motion(self.config, self.span.length + self.axle_positions[-1])
             return float(t[-1] + s["after_time"])
         t_exit = self.motion.time_to_reach(self.span.length + self.axle_positions[-1])

@@ -304,7 +304,7 @@ def resolve(raw: dict) -> dict:
     _check_profile_files(resolved["nonlinear"])
     _cross_checks(resolved)
     if resolved["train"]["kind"] in MULTIBODY_KINDS:
-        from bridgetrain.multibody_train import check_vehicle, vehicle_spec
+        from bridgetrain.models.train_builder import check_vehicle, vehicle_spec
         check_vehicle(resolved, vehicle_spec(resolved)[0])
     return resolved
 

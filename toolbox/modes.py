@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from bridgetrain import exudyn_adapter as xa
-
 FAMILIES = {"vertical bending": (2, 4), "lateral bending": (1, 5), "torsion": (3,), "axial": (0,)}
 
 
@@ -21,12 +19,12 @@ def compute_modes(case, count: int = 10) -> list[dict]:
     per family), ``shape`` ((N, 6) array of u_x, u_y, u_z, r_x, r_y, r_z per segment, normalised
     to a largest entry of 1).
     """
-    from bridgetrain.simulation import build_span_model
+    from bridgetrain.pre_analysis import build_span
 
-    model = build_span_model(case, gravity=False)
-    model.mbs.Assemble()
-    freqs, shapes = xa.linearized_modes(model.mbs)
-    geo = model.geometry
+    system, ctx = build_span(case, gravity=False)
+    system.assemble()
+    freqs, shapes = system.linearized_modes()
+    geo = ctx["span"].geometry
     n = geo.x_ref.size
     weights = np.column_stack([geo.masses] * 3 + [geo.inertias[:, k, k] for k in range(3)])  # (N, 6)
     seen: dict[str, int] = {}

@@ -15,36 +15,6 @@ from __future__ import annotations
 import numpy as np
 
 
-def midspan_influence(case) -> tuple[np.ndarray, np.ndarray]:
-    """Influence coefficients (N, 3) [m per N, m per N m] of the midspan vertical displacement for
-    F_z, M_x, M_y at each segment reference point, and the segment geometry."""
-    from bridgetrain import exudyn_adapter as xa
-    from bridgetrain.simulation import apply_segment_loads, build_span_model
-
-    model = build_span_model(case.with_changes({"nonlinear.friction": False}), gravity=False)
-    mbs, geo = model.mbs, model.geometry
-    mbs.Assemble()
-    x_mid = 0.5 * model.params.length
-    i_mid = int(geo.segment_of(x_mid))
-    local = [x_mid - geo.x_ref[i_mid], 0.0, 0.0]
-    body = model.handles.bodies[i_mid]
-    n = geo.x_ref.size
-
-    def z_mid():
-        return float(mbs.GetObjectOutputBody(body, xa.OVT.Displacement, localPosition=local)[2])
-
-    out = np.zeros((n, 3))
-    unit = 1.0e5
-    for i in range(n):
-        for col, (slot, axis) in enumerate(((0, 2), (1, 0), (1, 1))):
-            forces, moments = np.zeros((n, 3)), np.zeros((n, 3))
-            (forces if slot == 0 else moments)[i, axis] = unit
-            apply_segment_loads(model, forces, moments)
-            xa.solve_static(mbs)
-            out[i, col] = z_mid() / unit
-    return out, geo
-
-
 _INFLUENCE: dict = {}   # span configuration -> influence coefficients (one per process)
 
 
@@ -55,6 +25,8 @@ def static_midspan_deflection(case, step: float = 0.05) -> float:
     By superposition: the single-axle influence line w1(x) on an x grid of ``step`` (through
     the segment loads, as in the runs), then w(s) = sum_k P_k w1(s - d_k) for all s at once."""
     from bridgetrain.models.moving_loads import segment_loads
+
+    from bridgetrain.pre_analysis import midspan_influence
 
     key = repr(sorted(case.config["bridge"].items()))
     if key not in _INFLUENCE:

@@ -110,19 +110,19 @@ def test_console_script_entry_point_runs(tmp_path):
 
 
 def test_failed_run_is_recorded_not_lost(tmp_path, short_case, monkeypatch):
-    from bridgetrain import exudyn_adapter as xa
     from bridgetrain.errors import SolverError
+    from bridgetrain.system import System
 
     calls = {"n": 0}
-    real = xa.solve_dynamic
+    real = System.solve_dynamic
 
-    def failing(mbs, settings):
+    def failing(self, *args, **kw):
         calls["n"] += 1
         if calls["n"] == 2:  # the first call is the dead-load settling step
             raise SolverError("Newton did not converge", 0.42)
-        return real(mbs, settings)
+        return real(self, *args, **kw)
 
-    monkeypatch.setattr("bridgetrain.simulation.xa.solve_dynamic", failing)
+    monkeypatch.setattr(System, "solve_dynamic", failing)
     r = run(short_case)
     assert r.status == "failed" and "0.42" in r.message and r.time_reached == 0.42
     write_results(tmp_path / "f.h5", [r], short_case.toml)

@@ -3,7 +3,7 @@
 SHE: F/(mu N) = e - e^2/3 + e^3/27 (e < 3), 1 beyond. Polach (k_A = k_S = 1): F/(mu N) =
 (2/pi)(eps/(1+eps^2) + arctan eps), eps = pi e / 4: tends to F_lin for small e and to mu N
 for large e (arctan -> pi/2). Both are checked against these limits and for a non-decreasing
-force; the vectorised versions in toolbox/vehicle_assembly.py use the same formulas.
+force; the vectorised versions in toolbox/components/wheel_rail.py use the same formulas.
 """
 from __future__ import annotations
 

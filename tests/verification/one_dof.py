@@ -10,8 +10,10 @@ import exudyn.itemInterface as ei
 class OneDof:
     def __init__(self, mass: float, x0: float = 0.0, v0: float = 0.0, dof: int = 0):
         """``dof``: the free node coordinate (0 = x, 3/4/5 = rotation about x/y/z); x0, v0 set it."""
-        self.sc = exu.SystemContainer()
-        self.mbs = mbs = self.sc.AddSystem()
+        from bridgetrain.system import System
+
+        self.system = System()   # the project's system layer, its Exudyn system below for the test's own items
+        self.mbs = mbs = self.system.mbs
         self.ground = mbs.AddObject(ei.ObjectGround())
         q0, v = [0.0] * 6, [0.0] * 6
         q0[dof], v[dof] = x0, v0

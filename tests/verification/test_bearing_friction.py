@@ -15,36 +15,32 @@ from __future__ import annotations
 import numpy as np
 
 import bridgetrain as bt
-from bridgetrain import exudyn_adapter as xa
-from bridgetrain.models.supports import activate_bearing_friction
-from bridgetrain.simulation import build_span_model
+from bridgetrain.pre_analysis import build_span
 
 
 def test_slowly_pushed_span_sticks_then_slips():
     mu, kA, rate = 0.03, 1e7, 20e3  # -, N/m, N/s
     case = bt.Case.from_dict({"bridge": {"bearing_stiffness_longitudinal": kA},
                               "nonlinear": {"friction": True, "bearing_friction": mu}})
-    model = build_span_model(case)
-    mbs = model.mbs
-    mid = len(model.handles.bodies) // 2
-    sensor = xa.node_sensor(mbs, model.handles.nodes[-1], xa.OVT.Displacement)
+    system, ctx = build_span(case)
+    span, bearings = ctx["span"], ctx["bearings"]
+    mid = len(span.handles.bodies) // 2
+    sensor = system.node_sensor(span.handles.nodes[-1], "Displacement")
     p = case.span
     N_B = 0.5 * p.mass_per_length * p.length * case.config["solver"]["gravity"]
 
-    def pre(mbs_, t):
-        model.update(t)
-        mbs_.SetLoadParameter(model.handles.force_loads[mid], "loadVector", [rate * t, 0.0, 0.0])
-        return True
+    def pre(t):
+        bearings.update(system, None)   # friction limits mu N from the current reactions
+        system.set_load(span.handles.force_loads[mid], [rate * t, 0.0, 0.0])
 
-    friction = [xa.object_sensor(mbs, el.connector, xa.OVT.Force) for el, _, _ in model.bearing_friction]
-    mbs.Assemble()
-    xa.solve_static(mbs)
-    activate_bearing_friction(mbs, model.bearing_friction)   # as the simulation does
-    mbs.SetPreStepUserFunction(pre)  # after the static solution (the static solver calls it too)
-    settings = xa.dynamic_settings(6.0, 1e-3, 0.6, 1e-2)
-    xa.solve_dynamic(mbs, settings)
-    t, u = xa.sensor_history(mbs, sensor)
-    f = np.column_stack([xa.sensor_history(mbs, s_)[1][:, 0] for s_ in friction])
+    friction = [system.object_sensor(el.connector, "Force") for el, _ in bearings.friction]
+    system.assemble()
+    system.solve_static()
+    bearings.after_static(system)   # as the simulation does: friction on, sticking at the static state
+    system.set_pre_step(pre)  # after the static solution (the static solver calls it too)
+    system.solve_dynamic(6.0, 1e-3, 0.6, 1e-2)
+    t, u = system.history(sensor)
+    f = np.column_stack([system.history(s_)[1][:, 0] for s_ in friction])
     assert f.shape[1] == 2
     F = rate * t
     # sticking from the dead-load state: no settling (before the elements were switched on

@@ -28,7 +28,7 @@ M, K, F = 10.0, 1000.0, 5.0
 
 def test_coulomb_free_decay():
     sys = OneDof(M, x0=0.1)
-    add_friction(sys.mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
+    add_friction(sys.system, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
                  FrictionSpec(F, sticking_stiffness=1e6, sticking_damping=1e3, spring=K))
     sys.watch()
     t, x, v = sys.run(6.0, 1e-4)
@@ -44,7 +44,7 @@ def test_coulomb_free_decay():
 def test_stick_until_the_limit_then_slip():
     limit, k_stick, rate = 100.0, 1e7, 100.0  # N, N/m, N/s
     sys = OneDof(M)
-    add_friction(sys.mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
+    add_friction(sys.system, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
                  FrictionSpec(limit, sticking_stiffness=k_stick, sticking_damping=1e4))
     sys.watch()
 
@@ -76,12 +76,11 @@ def test_wedge_damper_hysteresis_loop_area():
     x_max:  W = (c_c + c_e) [Q0 (x_max - x_min) + k (x_max^2 - x_min^2) / 2],
     c = mu / (tan a -+ mu). Tolerance 3 % (one-step lag of the limit; the friction force is only
     known per step, and the reversals stick briefly)."""
-    from bridgetrain.nonlinear.friction import set_friction_limit
 
     mu, alpha, q0, k, m = 0.3, math.radians(45), 20e3, 4e6, 200.0
     P, f, k_centre = 40e3, 3.0, 1e7
     sys = OneDof(m)
-    el = add_friction(sys.mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
+    el = add_friction(sys.system, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0],
                       FrictionSpec(1.0, sticking_stiffness=1e9, sticking_damping=1e5, spring=k_centre))
     force_sensor = sys.mbs.AddSensor(ei.SensorObject(objectNumber=el.connector, storeInternal=True,
                                                      outputVariableType=exu.OutputVariableType.Force))
@@ -91,7 +90,7 @@ def test_wedge_damper_hysteresis_loop_area():
         mbs.SetLoadParameter(sys.load, "loadVector", [P * math.sin(w * t), 0, 0])
         x = mbs.systemData.GetODE2Coordinates()[0]
         v = mbs.systemData.GetODE2Coordinates_t()[0]
-        set_friction_limit(mbs, el, wedge_friction_force(mu, q0 + k * x, alpha, v > 0))
+        sys.system.set_friction_limit(el, wedge_friction_force(mu, q0 + k * x, alpha, v > 0))
         return True
 
     sys.watch()
@@ -110,7 +109,7 @@ def _rotational_hold(limit, axis, dof, stiffness, rate):
     """A body free to turn about one axis, held by a rotational friction element of the given
     limit; a torque rising at ``rate`` [N m/s]. Returns (time, torque, rotation)."""
     sys = OneDof(10.0, dof=dof)
-    add_friction(sys.mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], axis,
+    add_friction(sys.system, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], axis,
                  FrictionSpec(limit, sticking_stiffness=stiffness, sticking_damping=1e-3 * stiffness), rotation=True)
 
     def pre(mbs_, t):

@@ -24,7 +24,7 @@ M, V0, G, K = 10.0, 1.0, 0.01, 1e6
 
 def test_mass_bouncing_between_two_stops():
     sys = OneDof(M, v0=V0)
-    add_gap(sys.mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0], GapSpec(-G, G, K))
+    add_gap(sys.system, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0], GapSpec(-G, G, K))
     sys.watch()
     t, x, v = sys.run(0.35, 1e-5)
     period_ref = 2 * (2 * G / V0 + math.pi * math.sqrt(M / K))
@@ -42,7 +42,7 @@ def test_static_equilibrium_across_a_gap(F):
     k1, stop = 1e4, 1e6
     spec = GapSpec(-1.0, G, stop, stop_damping=2e3, spring=k1)
     sys = OneDof(M)
-    add_gap(sys.mbs, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0], spec)
+    add_gap(sys.system, sys.ground, sys.body, [0, 0, 0], [0, 0, 0], [1, 0, 0], spec)
     sys.mbs.SetLoadParameter(sys.load, "loadVector", [F, 0, 0])
     sys.watch()
     t, x, v = sys.run(3.0, 1e-3)  # damped by the stop or settled slowly on the spring

@@ -1,0 +1,59 @@
+"""Force-driven longitudinal dynamics of a multibody train (``motion.driving = "forces"``).
+
+The driving constraints hold the train in x for the static solution only; then every body is
+free in x and the train moves under
+- brake forces per axle (models/brakes.py): -B on the wheelset at its wheel-rail contact point
+  (rail level, so the load transfer between axles and bogies is in the pitch of the bodies) and
+  +B on the rail at that point, i.e. on the span segment under the axle (then into the bearings).
+  This is the longitudinal creep force of a braked wheel rolling without sliding with the
+  wheelset's spin inertia neglected (the spin is not a coordinate, models/wagon.py); the ratio
+  B / (mu Q) is recorded as ``train/brakes/adhesion_use`` (> 1: the wheel would slide);
+- a tractive force at the head (on the first wagon's car body, at its centre of gravity; the
+  locomotive's own mass and axles are not modelled).
+Couplers (with slack and draft gear when ``clearances`` is on) carry the forces along the train.
+All these forces are lagged by one step (explicit, like the other per-step loads): they depend
+on time and speed only, never on the Newton iterate.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from bridgetrain.models.brakes import Brakes, Traction, rigid_train_motion
+from bridgetrain.models.presets import wagon_preset
+from bridgetrain.models.trains import G_STANDARD
+
+
+def brakes_from_config(config: dict, axle_offsets: np.ndarray) -> Brakes | None:
+    """Brakes of a resolved configuration (None when braking.enabled is false); axle offsets [m]
+    behind the first axle. The shoe force defaults to the wagon data's [brakes] table."""
+    from bridgetrain.errors import ConfigError
+
+    b = config["braking"]
+    if not b["enabled"]:
+        return None
+    force = b["shoe_force_per_axle"]
+    if force is None:
+        preset = wagon_preset(config["train"]["wagon"])
+        if "brakes" not in preset:
+            raise ConfigError("braking.shoe_force_per_axle", None,
+                              "a shoe force per axle [N] (the wagon data has no [brakes] table)")
+        force = float(preset["brakes"]["shoe_force_per_axle"])
+    offsets = np.asarray(axle_offsets, dtype=float)
+    return Brakes(offsets, np.full(offsets.size, force), b["shoe"], b["shoe_friction"], b["wave_speed"],
+                  b["filling_time"], b["start_position"])
+
+
+def traction_from_config(config: dict) -> Traction | None:
+    t = config["traction"]
+    return Traction(t["force"], t["power"]) if t["force"] > 0 else None
+
+
+def nominal_motion(config: dict, end_position: float):
+    """(t, x, v) of the train as one rigid mass (models/brakes.rigid_train_motion) with the
+    configuration's brakes and traction: sizes the run of a force-driven case."""
+    tr = config["train"]
+    offsets = np.asarray(tr["axle_positions"], dtype=float)
+    mass = float(np.sum(tr["axle_loads"])) / G_STANDARD
+    m = config["motion"]
+    return rigid_train_motion(mass, m["speed"], m["start_position"], brakes_from_config(config, offsets),
+                              traction_from_config(config), end_position)

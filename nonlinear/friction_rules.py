@@ -1,0 +1,60 @@
+"""Friction limit rules: the load-dependent limit F_max of a dry-friction element, from the
+normal force N [N] of its source connection (read once per update, lagged).
+
+A rule is a function ``rule(params, normal, closing) -> limit`` [N, or N m for a rotational
+element]; ``closing`` is True while the source connection closes (its vertical rate > 0), for the
+rules that distinguish loading from unloading. Register a new one with ``@friction_rule("name")``
+and name it in a ``FrictionElementSpec(rule="name")`` (docs/extending.md).
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from bridgetrain.errors import ParameterError
+from bridgetrain.nonlinear.friction import centre_plate_torque, wedge_friction_force
+
+FRICTION_RULES: dict[str, Callable[[dict, float, bool], float]] = {}
+USES_CLOSING: set[str] = set()
+
+
+def friction_rule(name: str, uses_closing: bool = False):
+    """Register ``function(params, normal, closing) -> limit`` under ``name``."""
+    def register(function):
+        FRICTION_RULES[name] = function
+        if uses_closing:
+            USES_CLOSING.add(name)
+        return function
+    return register
+
+
+def friction_limit(rule: str, params: dict, normal: float, closing: bool = False) -> float:
+    """The limit of rule ``rule`` at normal force ``normal`` [N]."""
+    try:
+        function = FRICTION_RULES[rule]
+    except KeyError:
+        raise ParameterError("friction rule", rule, "one of " + ", ".join(sorted(FRICTION_RULES))) from None
+    return function(params, normal, closing)
+
+
+@friction_rule("wedge", uses_closing=True)
+def wedge(params: dict, normal: float, closing: bool) -> float:
+    """Wedge damper: mu Q / (tan a -+ mu), Q = share x spring-set force (params mu, angle [rad], share)."""
+    return wedge_friction_force(params["mu"], params["share"] * normal, params["angle"], closing)
+
+
+@friction_rule("plate_rocking")
+def plate_rocking(params: dict, normal: float, closing: bool) -> float:
+    """Restoring moment of a flat centre plate before it tips on its edge: N R [N m] (params radius)."""
+    return normal * params["radius"]
+
+
+@friction_rule("coulomb")
+def coulomb(params: dict, normal: float, closing: bool) -> float:
+    """Coulomb friction mu N [N] (params mu)."""
+    return params["mu"] * normal
+
+
+@friction_rule("centre_plate")
+def centre_plate(params: dict, normal: float, closing: bool) -> float:
+    """Yaw friction torque of a flat centre plate, (2/3) mu N R [N m] (params mu, radius)."""
+    return centre_plate_torque(params["mu"], normal, params["radius"])

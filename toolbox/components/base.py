@@ -1,0 +1,89 @@
+"""The component interface: every physical part of a run (span, bearings, vehicles, contact
+laws, nonlinear element families, drives) is a ``Component``; the simulation
+(toolbox/simulation.py) is a loop over them, phase by phase, in the order given.
+
+Phases (each optional):
+    build(system, ctx)          add items to the system (before assembly)
+    add_sensors(system)         in-memory sensors for the outputs
+    after_assemble(system)      first per-step state (e.g. rail markers at their places)
+    after_static(system)        after the dead-load static solution: switch friction on,
+                                release static supports, record static values
+    after_rest(system)          after one step at rest (dead-load reactions of the dynamic solver)
+    start(system)               initial velocities before the dynamic run
+    update(system, step)        once per time step (``Step``), before the solver's step
+    end_step(system, step)      after every component's update (e.g. flush the span loads)
+    outputs(system, t)          its datasets {path: Series} at the output times t [s]
+    summary(ds)                 its per-run metrics {name: value} (declared in the catalogue)
+Laws (models/, nonlinear/) compute numbers; only toolbox/system.py writes into Exudyn.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Step:
+    """What one time step's updates share: end-of-step time t [s], whether the lagged (slow)
+    updates are due, and the train kinematics once computed (predicted x of every train body
+    [m] at t, their current x-velocities [m/s], the train speed [m/s])."""
+
+    t: float
+    slow_due: bool = True
+    x_bodies: np.ndarray | None = None
+    v_bodies: np.ndarray | None = None
+    speed: float = 0.0
+
+
+@dataclass
+class Context:
+    """What components built earlier offer to those built after them (span handles and
+    geometry, the span-load accumulator, the train's bodies...), keyed by name."""
+
+    case: object
+    parts: dict = field(default_factory=dict)
+
+    def __getitem__(self, name):
+        return self.parts[name]
+
+    def get(self, name, default=None):
+        return self.parts.get(name, default)
+
+
+class Component:
+    """Base class with every phase a no-op; see the module docstring."""
+
+    name = "component"
+    updates_before_static = False   # True: update() also runs once at t = 0 before the static solution
+    update_priority = 0             # update() order: by priority, then by position in the list
+
+    def build(self, system, ctx: Context) -> None:
+        pass
+
+    def add_sensors(self, system) -> None:
+        pass
+
+    def after_assemble(self, system) -> None:
+        pass
+
+    def after_static(self, system) -> None:
+        pass
+
+    def after_rest(self, system) -> None:
+        pass
+
+    def start(self, system) -> None:
+        pass
+
+    def update(self, system, step: Step) -> None:
+        pass
+
+    def end_step(self, system, step: Step) -> None:
+        pass
+
+    def outputs(self, system, t: np.ndarray, earlier: dict) -> dict:
+        return {}
+
+    def summary(self, ds: dict) -> dict:
+        return {}

@@ -1,0 +1,154 @@
+"""The nonlinear element families of the running gear as components: gaps (clearances with
+stops, nonlinear/gap.py) and dry friction (bristle stick-slip, nonlinear/friction.py) whose
+limits follow a rule of nonlinear/friction_rules.py."""
+from __future__ import annotations
+
+import numpy as np
+
+from bridgetrain.components.base import Component, Context
+from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
+from bridgetrain.nonlinear.friction_rules import USES_CLOSING, friction_limit
+from bridgetrain.nonlinear.gap import add_gap
+from bridgetrain.result import Series
+
+LIMIT_CHANGE = 5e-3   # a friction limit is rewritten only when it changes by more than 0.5 %
+
+
+class GapElements(Component):
+    """Every gap element of the train spec (coupler slack, side-bearer clearance, axle-box
+    pedestal gaps). Outputs per kind: the force on the second body along the element axis
+    (from the reference law GapSpec.force of the recorded coordinate and rate) and the relative
+    coordinate; the coupler gaps also give train/couplers/force."""
+
+    name = "gaps"
+
+    def build(self, system, ctx: Context) -> None:
+        veh = ctx["vehicles"]
+        self.vehicles = veh
+        self.elements = []
+        for g in veh.spec.gaps:
+            b0, b1, l0, l1 = veh.local_points(g.body0, g.body1, g.position)
+            self.elements.append((g, add_gap(system, b0, b1, l0, l1, g.axis, g.gap)))
+        self.element_of = {g.name: el for g, el in self.elements}
+        ctx.parts["gaps"] = self
+
+    def add_sensors(self, system) -> None:
+        self.s_nl = [(system.object_sensor(el.connector, "Force"), system.object_sensor(el.connector, "Displacement"),
+                      system.object_sensor(el.connector, "Velocity")) for _, el in self.elements]
+
+    def outputs(self, system, t, earlier: dict) -> dict:
+        ds = {}
+        groups = {}
+        for k, (g, _) in enumerate(self.elements):
+            groups.setdefault(g.kind, []).append(k)
+        for kind, idx in groups.items():
+            specs = [self.elements[k][0] for k in idx]
+            s_val = np.column_stack([system.history(self.s_nl[k][1])[1][:, 0] for k in idx])
+            v_val = np.column_stack([system.history(self.s_nl[k][2])[1][:, 0] for k in idx])
+            force = np.column_stack([np.vectorize(sp.gap.force)(s_val[:, j], v_val[:, j]) for j, sp in enumerate(specs)])
+            attrs = {"names": [sp.name for sp in specs], "body1": [sp.body1 for sp in specs]}
+            if kind == "coupler":
+                ds["train/couplers/force"] = Series(force, "N", "coupler force, longitudinal, tension positive "
+                                                    "(slack and draft gear)", {"names": self.vehicles.coupler_names})
+            ds[f"train/connections/{kind}_gap/force"] = Series(force, "N", "gap element force on its second body "
+                                                               "along the element axis", attrs)
+            ds[f"train/connections/{kind}_gap/coordinate"] = Series(s_val, "m", "relative coordinate of the gap", attrs)
+        return ds
+
+
+class NormalForceSource:
+    """Where a friction element reads its normal force N [N]: the vertical (local z) force of a
+    linear connection, or the force of a gap element; ``closing`` is the source's vertical rate
+    > 0 (the spring set closes)."""
+
+    def __init__(self, obj: int, force: str, component: int, rate: str):
+        self.obj, self.force, self.component, self.rate = obj, force, component, rate
+
+    def normal(self, system) -> float:
+        value = np.atleast_1d(system.output(self.obj, self.force))
+        return abs(float(value[self.component]))
+
+    def closing(self, system) -> bool:
+        return float(np.atleast_1d(system.output(self.obj, self.rate))[self.component]) > 0.0
+
+
+class FrictionElements(Component):
+    """Every dry-friction element of the train spec (wedges, centre-plate yaw and rocking,
+    axle-box crowns, side bearers). Inactive for the static solution (the linear stiffness of
+    their source holds the body meanwhile); after it they act, sticking at the static state,
+    with limits from their rule, rewritten every lagged update (step.slow_due) when they change
+    by more than LIMIT_CHANGE. Each source is read once per update."""
+
+    name = "frictions"
+    updates_before_static = True
+
+    def build(self, system, ctx: Context) -> None:
+        veh = ctx["vehicles"]
+        gaps = ctx.get("gaps")
+        self.elements = []   # (FrictionElementSpec, CoordinateElement, NormalForceSource)
+        for f in veh.spec.frictions:
+            b0, b1, l0, l1 = veh.local_points(f.body0, f.body1, f.position)
+            el = add_friction(system, b0, b1, l0, l1, f.axis,
+                              FrictionSpec(limit=1.0, sticking_stiffness=f.sticking_stiffness,
+                                           sticking_damping=1e-3 * f.sticking_stiffness),
+                              rotation=f.rotational, stops=f.stops)
+            if f.stops is None:  # pure friction is off for the static solution: inactive until released
+                system.set_active(el.connector, False)
+            self.elements.append((f, el, self.source(veh, gaps, f.source)))
+        self.limits = {}
+
+    @staticmethod
+    def source(veh, gaps, name: str) -> NormalForceSource:
+        if name in veh.connection_of:
+            return NormalForceSource(veh.connection_of[name], "ForceLocal", 2, "VelocityLocal")
+        if gaps is not None and name in gaps.element_of:
+            return NormalForceSource(gaps.element_of[name].connector, "Force", 0, "Velocity")
+        raise KeyError(f"friction source {name!r} is neither a connection nor a gap element")
+
+    def add_sensors(self, system) -> None:
+        self.s_fr = [(system.object_sensor(el.connector, "Force"), system.object_sensor(el.connector, "Velocity"))
+                     for _, el, _ in self.elements]
+
+    def update_limits(self, system) -> None:
+        normal, closing = {}, {}
+        for k, (f, el, source) in enumerate(self.elements):
+            key = source.obj, source.force
+            if key not in normal:
+                normal[key] = source.normal(system)
+            if f.rule in USES_CLOSING and key not in closing:
+                closing[key] = source.closing(system)
+            limit = friction_limit(f.rule, f.params, normal[key], closing.get(key, False))
+            last = self.limits.get(k)
+            if last is None or abs(limit - last) > LIMIT_CHANGE * max(last, 1.0):
+                system.set_friction_limit(el, limit)
+                self.limits[k] = limit
+
+    def update(self, system, step) -> None:
+        if self.elements and step.slow_due:
+            self.update_limits(system)
+
+    def after_static(self, system) -> None:
+        for _, el, _ in self.elements:
+            system.set_active(el.connector, True)
+        if self.elements:
+            self.update_limits(system)
+        system.start_sticking([el for _, el, _ in self.elements])
+
+    def outputs(self, system, t, earlier: dict) -> dict:
+        """Per kind: the friction force (torque) of the element and its state, slip = 1 while
+        sliding (|relative rate| > 1 mm/s), 0 while sticking."""
+        ds = {}
+        groups = {}
+        for k, (f, _, _) in enumerate(self.elements):
+            groups.setdefault(f.kind, []).append(k)
+        for kind, idx in groups.items():
+            specs = [self.elements[k][0] for k in idx]
+            unit = "N m" if specs[0].rotational else "N"
+            force = np.column_stack([system.history(self.s_fr[k][0])[1][:, 0] for k in idx])
+            rate = np.column_stack([system.history(self.s_fr[k][1])[1][:, 0] for k in idx])
+            attrs = {"names": [sp.name for sp in specs]}
+            ds[f"train/connections/{kind}/force"] = Series(force, unit, "friction force (torque) of the element", attrs)
+            ds[f"train/connections/{kind}/slip"] = Series((np.abs(rate) > 1e-3).astype(np.int8), "-",
+                                                          "1 while sliding (|relative rate| > 1e-3), 0 while sticking",
+                                                          attrs)
+        return ds

@@ -1,0 +1,227 @@
+"""The span and its bearings as components, and the span-load accumulator every load on the
+rail (moving axle forces, brake forces, tread forces, convective damping) goes through."""
+from __future__ import annotations
+
+import numpy as np
+
+from bridgetrain.components.base import Component, Context
+from bridgetrain.models.moving_loads import add_equivalent_loads
+from bridgetrain.models.span import add_span, span_geometry
+from bridgetrain.models.supports import add_bearings, default_bearings
+from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
+from bridgetrain.nonlinear.friction_rules import friction_limit
+from bridgetrain.result import Series, summary_metrics
+from bridgetrain.signals import en1990_cutoff
+
+_KINEMATICS = {"Position": ("displacement", "m"), "Velocity": ("velocity", "m s-1"),
+               "Acceleration": ("acceleration", "m s-2")}
+_SEGMENT = {"Displacement": ("displacement", "m"), "Rotation": ("rotation", "rad"),
+            "Velocity": ("velocity", "m s-1"), "Acceleration": ("acceleration", "m s-2")}
+
+
+class SpanLoads:
+    """Loads on the span accumulated during a step as the statically equivalent force and moment
+    at each segment's reference point (models/moving_loads.add_equivalent_loads), written once per
+    step by ``flush`` (only the segments loaded now or at the last flush)."""
+
+    def __init__(self, geometry, handles):
+        self.geometry, self.handles = geometry, handles
+        self.length = float(geometry.x_ref[-1])
+        n = geometry.x_ref.size
+        self.forces, self.moments = np.zeros((n, 3)), np.zeros((n, 3))
+        self.loaded = np.zeros(n, dtype=bool)
+
+    def add(self, x, y, z: float, force) -> None:
+        """Point forces ``force`` (n, 3) [N] at (x, y, z) [m] (z above the span axis); points off
+        the span (x <= 0 or x >= L, on the rigid approach) and zero forces are skipped."""
+        x = np.asarray(x, dtype=float)
+        force = np.asarray(force, dtype=float)
+        on = (x > 0.0) & (x < self.length) & np.any(force != 0.0, axis=1)
+        if np.any(on):
+            add_equivalent_loads(self.geometry, x[on], np.broadcast_to(y, x.shape)[on], z, force[on],
+                                 self.forces, self.moments)
+
+    def add_segment_loads(self, forces: np.ndarray, moments: np.ndarray) -> None:
+        """Add per-segment force (N, 3) [N] and moment (N, 3) [N m] at the reference points."""
+        self.forces += forces
+        self.moments += moments
+
+    def flush(self, system) -> None:
+        active = np.any(self.forces != 0.0, axis=1) | np.any(self.moments != 0.0, axis=1)
+        for i in np.flatnonzero(active | self.loaded):
+            system.set_load(self.handles.force_loads[i], self.forces[i])
+            system.set_load(self.handles.torque_loads[i], self.moments[i])
+        self.loaded = active
+        self.forces[:] = 0.0
+        self.moments[:] = 0.0
+
+
+class Span(Component):
+    """The girder: rigid segments, elastic links, Rayleigh damping and gravity (models/span.py);
+    outputs the midspan and segment kinematics from the dead-load equilibrium."""
+
+    name = "span"
+
+    def __init__(self, case, gravity: bool = True):
+        self.case = case
+        self.params = case.span
+        self.geometry = span_geometry(self.params)
+        self.gravity = case.config["solver"]["gravity"] if gravity else 0.0
+
+    def build(self, system, ctx: Context) -> None:
+        self.handles = add_span(system, self.params, self.geometry, self.gravity)
+        self.loads = SpanLoads(self.geometry, self.handles)
+        ctx.parts["span"] = self
+
+    def midspan(self) -> tuple[int, list]:
+        """(segment index, local position [m]) of the span axis point at x = L/2."""
+        x_mid = 0.5 * self.params.length
+        i_mid = int(self.geometry.segment_of(x_mid))
+        return i_mid, [x_mid - self.geometry.x_ref[i_mid], 0.0, 0.0]
+
+    def add_sensors(self, system) -> None:
+        i_mid, local = self.midspan()
+        self.s_mid = {v: system.body_sensor(self.handles.bodies[i_mid], local, v) for v in _KINEMATICS}
+        self.s_seg = {v: [system.node_sensor(n, v) for n in self.handles.nodes] for v in _SEGMENT}
+
+    def after_static(self, system) -> None:
+        self.static = {s: system.sensor_value(s) for s in [*self.s_mid.values(), *sum(self.s_seg.values(), [])]}
+
+    def end_step(self, system, step) -> None:
+        self.loads.flush(system)
+
+    def outputs(self, system, t, earlier: dict) -> dict:
+        ds = {}
+        x_mid = 0.5 * self.params.length
+
+        def hist(sensor):
+            return system.history(sensor)[1] - self.static[sensor]
+
+        for v, sensor in self.s_mid.items():
+            key, unit = _KINEMATICS[v]
+            ds[f"bridge/midspan/{key}"] = Series(
+                hist(sensor), unit, f"span axis point at x = L/2 = {x_mid:g} m, global x,y,z, "
+                "from the dead-load equilibrium", {"x": x_mid})
+        cutoff = self.en1990_cutoff()
+        ds["bridge/midspan/acceleration"].attrs["en1990_cutoff_Hz"] = cutoff
+        for v, sensors in self.s_seg.items():
+            key, unit = _SEGMENT[v]
+            data = np.stack([hist(sn) for sn in sensors], axis=1)
+            desc = ("Tait-Bryan rotations x,y,z of the segments" if v == "Rotation"
+                    else f"{key} of the segment reference points, global x,y,z")
+            ds[f"bridge/segments/{key}"] = Series(data, unit, desc + ", from the dead-load equilibrium")
+        ds["bridge/segments/x"] = Series(self.geometry.x_ref.copy(), "m", "x of the segment reference points",
+                                         time_axis=False)
+        return ds
+
+    def en1990_cutoff(self) -> float:
+        p = self.params
+        return en1990_cutoff(p.euler_bernoulli_vertical(1), p.euler_bernoulli_vertical(3))
+
+    def summary(self, ds) -> dict:
+        """max_deflection, max_acceleration, max_acceleration_en1990 (toolbox/result.py),
+        static_deflection [m] of the same train (influence line of the same span model,
+        toolbox/static_deflection.py) and daf [-] = max_deflection / static_deflection."""
+        from bridgetrain.static_deflection import static_midspan_deflection
+
+        t = ds["time"].data
+        dt = float(t[1] - t[0]) if t.size > 1 else self.case.config["solver"]["time_step"]
+        out = summary_metrics(ds["bridge/midspan/displacement"].data, ds["bridge/midspan/acceleration"].data,
+                              dt, self.en1990_cutoff())
+        out["static_deflection"] = static_midspan_deflection(self.case)
+        out["daf"] = (out["max_deflection"] / out["static_deflection"] if out["static_deflection"] > 0
+                      else np.nan)
+        return out
+
+
+class Bearings(Component):
+    """The bearings (models/supports.py) and, with ``nonlinear.friction``, stick-slip friction
+    mu N along x in the free-end bearings (rule "coulomb", N the bearing's current vertical
+    reaction, lagged one step).
+
+    The friction elements are inactive for the static solution (the free end finds its
+    dead-load position free in x, as a sliding bearing does when the span is erected) and are
+    switched on, sticking at that state, after it: were they active, the static solution would
+    hold the chain's dead-load shortening (micrometres) in the stiff bristles, a stored force of
+    tens of kN that the first step releases."""
+
+    name = "bearings"
+
+    def __init__(self, case):
+        self.case = case
+        nl = case.config["nonlinear"]
+        self.mu = nl["bearing_friction"] if nl["friction"] else None
+        self.friction = []   # [(CoordinateElement, BearingHandles)]
+
+    def build(self, system, ctx: Context) -> None:
+        span = ctx["span"]
+        self.span = span
+        self.handles = add_bearings(system, span.handles, span.geometry, default_bearings(span.params))
+        ctx.parts["bearings"] = self
+        if self.mu is None:
+            return
+        geo = span.geometry
+        length = float(geo.x_ref[-1])
+        body = span.handles.bodies[-1]
+        at_b = [bh for bh in self.handles if bh.bearing.end == 1 and bh.bearing.axes[2] is not None]
+        n_estimate = 0.5 * float(geo.masses.sum()) * 9.81 / max(len(at_b), 1)  # dead load, until updated
+        for bh in at_b:
+            br = bh.bearing
+            spec = FrictionSpec(limit=self.mu * n_estimate, sticking_stiffness=1e10, sticking_damping=1e7)
+            el = add_friction(system, span.handles.ground, body, [length, br.y, br.z], [0.0, br.y, br.z],
+                              [1, 0, 0], spec)
+            system.set_active(el.connector, False)
+            self.friction.append((el, bh))
+
+    def add_sensors(self, system) -> None:
+        self.s_brg = [[(system.object_sensor(o.index, o.output), o.sign) for o in bh.objects] for bh in self.handles]
+        self.s_fric = [system.object_sensor(el.connector, "Force") for el, _ in self.friction]
+
+    def after_static(self, system) -> None:
+        for el, _ in self.friction:
+            system.set_active(el.connector, True)
+        system.start_sticking([el for el, _ in self.friction])
+
+    def after_rest(self, system) -> None:
+        # Dead-load reactions from the dynamic solver itself, one step at rest: Exudyn 1.13's
+        # static solver reports constraint forces with the opposite sign of the dynamic solver's.
+        self.dead = np.array([sum((sign * system.history(sn)[1][0] for sn, sign in objs), np.zeros(3))
+                              for objs in self.s_brg])
+
+    def update(self, system, step) -> None:
+        for el, bh in self.friction:
+            n = sum(abs(np.asarray(system.output(o.index, o.output))[2]) for o in bh.objects)
+            system.set_friction_limit(el, friction_limit("coulomb", {"mu": self.mu}, n))
+
+    def outputs(self, system, t, earlier: dict) -> dict:
+        ds = {}
+        forces = np.stack([sum((sign * system.history(sn)[1] for sn, sign in objs), np.zeros((t.size, 3)))
+                           for objs in self.s_brg], axis=1)
+        names = [bh.bearing.name for bh in self.handles]
+        ds["bridge/supports/force"] = Series(
+            forces - self.dead[None], "N", "bearing force on the span, global x,y,z, train-induced "
+            "(dead-load reaction subtracted)", {"names": names})
+        longitudinal = ds["bridge/supports/force"].data[:, :, 0].sum(axis=1)
+        if self.s_fric:
+            fnames = [bh.bearing.name for _, bh in self.friction]
+            # the element's force output is the force on its first body (ground): minus that on the span
+            friction = -np.column_stack([system.history(sn)[1][:, 0] for sn in self.s_fric])
+            ds["bridge/supports/friction_force"] = Series(
+                friction, "N", "friction force on the span along x in the free-end bearings (sticking from the "
+                "dead-load state)", {"names": fnames})
+            longitudinal = longitudinal + friction.sum(axis=1)
+        ds["bridge/supports/longitudinal_force"] = Series(
+            longitudinal, "N", "sum of the longitudinal (x) forces of all bearings on the span, train-induced "
+            "(fixed bearing + free-end friction)")
+        ds["bridge/supports/dead_load_force"] = Series(
+            self.dead, "N", "bearing force on the span under dead load", {"names": names}, time_axis=False)
+        return ds
+
+    def summary(self, ds) -> dict:
+        """max_bearing_longitudinal [N] (largest |bridge/supports/longitudinal_force|),
+        max_bearing_vertical [N] (largest train-induced vertical force of one bearing)."""
+        f = ds["bridge/supports/force"].data
+        lon = ds["bridge/supports/longitudinal_force"].data
+        return {"max_bearing_longitudinal": float(np.abs(lon).max()) if lon.size else np.nan,
+                "max_bearing_vertical": float(np.abs(f[:, :, 2]).max()) if f.size else np.nan}
+

@@ -1,0 +1,202 @@
+"""Rigid-body vehicles as components: bodies and their linear connections (suspension, centre
+plates, side bearers, couplers), and the guidance that holds or drives body coordinates."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bridgetrain.components.base import Component, Context
+from bridgetrain.models.train_builder import vehicle_spec
+from bridgetrain.result import Series
+
+FREIGHT_OUTPUT_STEP = 2e-3   # s, default sampling of freight-train runs (500 Hz)
+
+
+@dataclass(frozen=True)
+class Connection:
+    """A linear connection of the vehicle spec and its spring-damper object."""
+
+    spec: object      # models.vehicle.ConnectionSpec
+    index: int
+
+
+class Vehicles(Component):
+    """Every rigid body of the train (Tait-Bryan nodes at each COG, gravity) and its linear
+    6-DOF spring-dampers (models/vehicle.py specs). Each step it predicts the x of every body at
+    the end of the step (the moving contact and the drives use it) and the train speed."""
+
+    name = "vehicles"
+    updates_before_static = True
+
+    def __init__(self, case):
+        self.case = case
+        self.spec, self.coupler_names = vehicle_spec(case.config)
+        self.rail_height = case.config["bridge"]["rail_height"]
+        self.gravity = case.config["solver"]["gravity"]
+        out = case.config["solver"]["output_step"]
+        self.output_step = out if out > 0 else (FREIGHT_OUTPUT_STEP if case.config["train"]["kind"] == "freight"
+                                                else 0.0)
+        self.index = self.spec.body_index()
+        self.x0 = np.array([b.position[0] for b in self.spec.bodies])
+        self.ws_bodies = np.array([self.index[n] for n in self.spec.wheelsets], dtype=int)
+
+    def build(self, system, ctx: Context) -> None:
+        self.ctx = ctx
+        self.ground = int(ctx["span"].handles.ground)
+        self.ground_coordinate = system.add_ground_coordinate()
+        self.lift = np.array([0.0, 0.0, self.rail_height])
+        self.positions = np.array([np.add(b.position, self.lift) for b in self.spec.bodies])
+        self.nodes, self.bodies = [], []
+        for b, p in zip(self.spec.bodies, self.positions):
+            node, body = system.add_rigid_body(p, b.mass, [*b.inertia, 0, 0, 0])
+            if self.gravity:
+                system.add_gravity(body, self.gravity)
+            self.nodes.append(node)
+            self.bodies.append(body)
+        self.connections = []
+        for c in self.spec.connections:
+            m0, m1 = self.frames(system, c.body0, c.body1, c.position)
+            self.connections.append(Connection(c, system.add_spring_damper(m0, m1, np.diag(c.stiffness),
+                                                                           np.diag(c.damping))))
+        self.connection_of = {c.spec.name: c.index for c in self.connections}
+        ctx.parts["vehicles"] = self
+
+    # --- geometry helpers for the components built on the vehicles ---------------------
+    def local_points(self, body0: str, body1: str, position) -> tuple[int, int, np.ndarray, np.ndarray]:
+        """(body0 index, body1 index, local point on body 0, on body 1) [m] of a global point of
+        the spec (top of rail at z = 0)."""
+        i0, i1 = self.index[body0], self.index[body1]
+        p = np.add(position, self.lift)
+        return self.bodies[i0], self.bodies[i1], p - self.positions[i0], p - self.positions[i1]
+
+    def frames(self, system, body0: str, body1: str, position) -> tuple[int, int]:
+        b0, b1, l0, l1 = self.local_points(body0, body1, position)
+        return system.add_frame(b0, list(l0)), system.add_frame(b1, list(l1))
+
+    @property
+    def drive(self):
+        return self.ctx.get("drive")
+
+    def after_assemble(self, system) -> None:
+        self.x_index = np.array([system.node_index(n) for n in self.nodes], dtype=int)
+
+    def add_sensors(self, system) -> None:
+        self.s_body = {v: [system.node_sensor(n, v) for n in self.nodes]
+                       for v in ("Displacement", "Rotation", "Acceleration")}
+        self.s_conn = [(system.object_sensor(c.index, "ForceLocal"), system.object_sensor(c.index, "TorqueLocal"))
+                       for c in self.connections]
+
+    def update(self, system, step) -> None:
+        """Kinematics of the step: x of every body's COG at the end-of-step time (from the
+        current state and velocity), the current x-velocities and the train speed."""
+        q, v = system.coordinates(), system.velocities()
+        v_x = v[self.x_index]
+        step.x_bodies = self.x0 + q[self.x_index] + v_x * max(step.t - system.time(), 0.0)
+        step.v_bodies = v_x
+        drive = self.drive
+        if drive is not None and drive.active:
+            step.speed = float(np.mean(v_x[self.ws_bodies]))
+        else:
+            step.speed = float(self.case.motion.velocity(step.t))
+
+    def after_static(self, system) -> None:
+        """Linear stiffness that only held the static equilibrium (axle boxes inside their
+        pedestal gaps, the centre plate's roll) is released; static values are recorded."""
+        for name, axes in self.spec.static_support.items():
+            k, c = system.connector_matrices(self.connection_of[name])
+            for a in axes:
+                k[a, a] = 0.0
+                c[a, a] = 0.0
+            system.set_stiffness(self.connection_of[name], k)
+            system.set_damping(self.connection_of[name], c)
+        self.static = {s: np.atleast_1d(system.sensor_value(s)) for s in sum(self.s_body.values(), [])}
+
+    def start(self, system) -> None:
+        """The train moves at the initial speed from the first step (the static solution has none)."""
+        v = system.initial_velocities()
+        v[self.x_index] = self.case.motion.velocity(0.0)
+        system.set_initial_velocities(v)
+        shift = self.case.config["train"]["initial_lateral_shift"]
+        if shift and self.case.config["train"]["kind"] == "wheelset":
+            q = system.initial_coordinates()
+            q[self.x_index + 1] += shift
+            system.set_initial_coordinates(q)
+
+    def hist(self, system, sensor, subtract=False):
+        _, v = system.history(sensor)
+        return v - self.static[sensor] if subtract else v
+
+    def travel(self, system, t) -> np.ndarray:
+        """x travel [m] of the first axle from t = 0 at the output times."""
+        drive = self.drive
+        if drive is not None:
+            first = self.s_body["Displacement"][drive.first]
+            return self.hist(system, first)[:, 0] - self.static[first][0]
+        return self.case.motion.position(t) - self.case.motion.position(0.0)
+
+    def outputs(self, system, t, earlier: dict) -> dict:
+        ds = {}
+        travel = self.travel(system, t)
+        disp = np.stack([self.hist(system, s, True) for s in self.s_body["Displacement"]], axis=1)
+        disp[:, :, 0] -= travel[:, None]
+        names = [b.name for b in self.spec.bodies]
+        ds["train/bodies/displacement"] = Series(disp, "m", "COG displacement from the static equilibrium, "
+                                                 "global x,y,z (x relative to the nominal travel)", {"names": names})
+        ds["train/bodies/rotation"] = Series(
+            np.stack([self.hist(system, s, True) for s in self.s_body["Rotation"]], axis=1),
+            "rad", "Tait-Bryan rotations x,y,z from the static equilibrium", {"names": names})
+        ds["train/bodies/acceleration"] = Series(
+            np.stack([self.hist(system, s) for s in self.s_body["Acceleration"]], axis=1),
+            "m s-2", "COG acceleration, global x,y,z", {"names": names})
+        kinds = {}
+        for k, c in enumerate(self.connections):
+            kinds.setdefault(c.spec.kind, []).append(k)
+        for kind, idx in kinds.items():
+            f = np.stack([self.hist(system, self.s_conn[k][0]) for k in idx], axis=1)
+            m = np.stack([self.hist(system, self.s_conn[k][1]) for k in idx], axis=1)
+            attrs = {"names": [self.connections[k].spec.name for k in idx],
+                     "body0": [self.connections[k].spec.body0 for k in idx]}
+            ds[f"train/connections/{kind}/force"] = Series(
+                f, "N", "force of the element on its first body (attr body0), axes of that body; total "
+                "(static included)", attrs)
+            ds[f"train/connections/{kind}/moment"] = Series(m, "N m", "moment of the element on its first body", attrs)
+        if "coupler" in kinds:
+            ds["train/couplers/force"] = Series(-ds["train/connections/coupler/force"].data[:, :, 0], "N",
+                                                "coupler force, longitudinal, tension positive",
+                                                {"names": self.coupler_names})
+        return ds
+
+
+class Guidance(Component):
+    """Body coordinates held at zero (e.g. the wheelset spin, models/vehicle.py) and the driven
+    bodies whose x follows the speed profile (coordinate constraints with a per-step offset),
+    released by a force-driven train after the static solution."""
+
+    name = "guidance"
+    updates_before_static = True
+
+    def __init__(self, case):
+        self.motion = case.motion
+
+    def build(self, system, ctx: Context) -> None:
+        self.ctx = ctx
+        veh = ctx["vehicles"]
+        for name, coords in veh.spec.fixed.items():
+            for q in coords:
+                system.add_coordinate_constraint(veh.ground_coordinate, veh.nodes[veh.index[name]], q)
+        self.driven = [system.add_coordinate_constraint(veh.ground_coordinate, veh.nodes[veh.index[name]], 0, 0.0)
+                       for name in veh.spec.driven]
+        ctx.parts["guidance"] = self
+
+    def update(self, system, step) -> None:
+        drive = self.ctx.get("drive")
+        if drive is None or not drive.active:
+            s = float(self.motion.position(step.t) - self.motion.position(0.0))
+            for obj in self.driven:
+                system.set_offset(obj, s)
+
+    def release(self, system) -> None:
+        """The driving constraints go: the train is free in x."""
+        for obj in self.driven:
+            system.set_active(obj, False)

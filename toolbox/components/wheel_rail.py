@@ -1,0 +1,419 @@
+"""The moving wheel-rail contact over the segment chain, and the contact laws, as components.
+
+``WheelRailContact``: per wheel a unilateral normal contact (C++) between the rail point and the
+wheel's contact point; per wheelset a creep connector (models/wheel_rail.py matrices) between
+the rail at the track centre line and the wheelset. Once per step it predicts every wheel's x at
+the end of the step, moves the rail-side markers there (local position on the segment carrying
+that point, or on the rigid ground before/after the span) and re-targets a marker to the next
+segment when a wheel crosses a link (the system layer rebuilds its index lists then). Rails lie
+``rail_height`` above the span axis, level at the span's dead-load state (precamber); the
+contact normal is the dead-load vertical of the segment, so the relative rate along it holds
+the convective term x' dz/dx of the train-induced deflection. The track's flexibility (pad,
+sleeper, ballast) is a spring in series with Hertz in the law, not separate bodies.
+
+``LinearContact``: the linear law's creep damping follows the speed (braking trains).
+``ProfileContact``: the profile law (nonlinear/profile_contact.py) per lagged update.
+``RailProfileDamping``: the rate of a vertical rail profile in the contact damping.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from bridgetrain.components.base import Component, Context
+from bridgetrain.nonlinear.profile_contact import SATURATION, spin_lateral_force, table_from_config
+from bridgetrain.result import Series
+
+CREEP_REWRITE = 2e-3        # creep matrices are rewritten when factor or K[5,1] change by more than 0.2 %
+STIFFNESS_REWRITE = 5e-3    # a wheel's normal stiffness is rewritten when it changes by more than 0.5 %
+
+
+@dataclass
+class Wheel:
+    """One wheel's contact: its normal contact element, the train body carrying it (index in the
+    spec), its contact-point offset [m], the rail's y [m] and its damping load (or None)."""
+
+    contact: object          # system.UnilateralContact
+    body: int
+    offset: np.ndarray
+    rail_y: float
+    damping_load: int | None
+
+
+@dataclass
+class Wheelset:
+    """One wheelset's creep connector, the rail frame it acts from, its law and, with the
+    profile law, its flange contacts and tread-force load; wheels = (left, right) wheel indices."""
+
+    body: int
+    connector: int
+    rail_marker: int
+    law: object
+    wheels: tuple = (None, None)
+    flanges: tuple = ()
+    tread_load: int | None = None
+
+
+class WheelRailContact(Component):
+    name = "wheel_rail"
+    updates_before_static = True
+
+    def __init__(self, case):
+        self.case = case
+        b = case.config["bridge"]
+        self.zr, self.ecc = b["rail_height"], b["track_eccentricity"]
+        track = case.config["track"]
+        self.profile = None
+        if track["profile_x"] is not None:
+            px, pz = np.asarray(track["profile_x"], float), np.asarray(track["profile_z"], float)
+            self.profile = (px, pz, np.diff(pz) / np.diff(px))  # slope of each linear piece
+        self.spin = case.config["nonlinear"]["spin_creep"]
+        self.profile_law = case.config["nonlinear"]["wheel_profile"] != "cone-1:20"
+
+    def build(self, system, ctx: Context) -> None:
+        veh = ctx["vehicles"]
+        span = ctx["span"]
+        self.vehicles, self.span = veh, span
+        spec = veh.spec
+        self.geo, self.length = span.geometry, float(span.geometry.x_ref[-1])
+        self.seg_bodies = np.array(span.handles.bodies, dtype=int)
+        self.ground = int(span.handles.ground)
+        pos = veh.positions
+        self.wheels = []
+        body_of = np.array([veh.index[w.body] for w in spec.wheels], dtype=int)
+        offsets = np.array([w.offset for w in spec.wheels], dtype=float).reshape(-1, 3)
+        rail_y = pos[body_of, 1] + offsets[:, 1]
+        self.stiffness = np.array([spec.laws[w.name].normal_stiffness for w in spec.wheels])
+        self.damping = np.array([spec.laws[w.name].normal_damping for w in spec.wheels])
+        x_w = pos[body_of, 0] + offsets[:, 0]
+        for k, w in enumerate(spec.wheels):
+            body = veh.bodies[body_of[k]]
+            contact = system.add_unilateral_contact(
+                veh.ground_coordinate, self.ground, body, [x_w[k], rail_y[k], self.zr], w.offset, [0, 0, 1],
+                self.stiffness[k], self.damping[k])
+            load = None
+            if self.damping[k] > 0:
+                load = system.add_force(system.add_point(body, w.offset))
+            self.wheels.append(Wheel(contact, int(body_of[k]), offsets[k], float(rail_y[k]), load))
+        self.wheel_body = body_of
+        self.wheel_offsets = offsets
+        self.wheel_rail_y = rail_y
+        self.current_body = np.full(len(spec.wheels), self.ground, dtype=int)
+        # creep connectors, one per wheelset, at the track centre line on the rail top
+        self.wheelsets = []
+        for name in spec.wheelsets:
+            i = veh.index[name]
+            law = spec.wheelset_laws[name]
+            if self.profile_law and self.spin:   # the profile law's spin creepage
+                law = replace(law, spin=True)
+            K, D = law.creep_matrices(self.case.speed)
+            rail = system.add_frame(self.ground, [pos[i, 0], pos[i, 1], self.zr])
+            wheel = system.add_frame(veh.bodies[i], [0.0, 0.0, -law.wheel_radius])
+            self.wheelsets.append(Wheelset(i, system.add_spring_damper(rail, wheel, K, D), rail, law))
+        self.creep_body = np.full(len(self.wheelsets), self.ground, dtype=int)
+        self.ws_body = np.array([ws.body for ws in self.wheelsets], dtype=int)
+        ws_of = {ws.body: k for k, ws in enumerate(self.wheelsets)}
+        pairs = [[None, None] for _ in self.wheelsets]
+        for j, w in enumerate(spec.wheels):
+            k = ws_of.get(int(body_of[j]))
+            if k is not None:
+                pairs[k][0 if w.side > 0 else 1] = j
+        for ws, pair in zip(self.wheelsets, pairs):
+            ws.wheels = tuple(pair)
+        self.history = []          # (time, wheel normal stiffness) when the law changes it
+        self.static_done = False
+        ctx.parts["wheel_rail"] = self
+
+    # --- placing the rail points ---------------------------------------------------------
+    def set_camber(self, system, camber: np.ndarray, normals: np.ndarray) -> None:
+        """Level the rails at the span's dead-load equilibrium (a precambered span): rail points
+        are raised by the span's own-weight deflection at their position, so the train-induced
+        response starts from a level track, as in the moving-force model and in practice.
+        ``camber`` (N, 3): u_z, phi_x, phi_y of each segment under its own weight; ``normals``
+        (N, 3): the vertical at that state in segment axes, used as the contact normal."""
+        self.camber = np.asarray(camber, dtype=float)
+        self.normals = {int(b): list(map(float, n)) for b, n in zip(self.seg_bodies, normals)}
+        self.normals[int(self.ground)] = [0.0, 0.0, 1.0]
+        for k, w in enumerate(self.wheels):
+            system.set_axis(w.contact.marker, self.normals[int(self.current_body[k])])
+
+    def after_assemble(self, system) -> None:
+        from bridgetrain.pre_analysis import span_dead_load_shape
+        self.set_camber(system, *span_dead_load_shape(self.case))
+
+    def rail_place(self, x: np.ndarray, y: np.ndarray):
+        """(system body, local position (n,3)) of rail points at global x, y (track frame)."""
+        on = (x > 0.0) & (x < self.length)
+        seg = self.geo.segment_of(np.clip(x, 0.0, self.length))
+        body = np.where(on, self.seg_bodies[seg], self.ground)
+        lx = np.where(on, x - self.geo.x_ref[seg], x)
+        ly = y + np.where(on, self.ecc, 0.0)
+        uz, px, py = self.camber[seg].T
+        dz = np.where(on, -(uz + px * ly - py * lx), 0.0)   # z of (phi x r) + u_z, small rotations
+        if self.profile is not None:
+            dz = dz + np.interp(x, self.profile[0], self.profile[1])
+        return body, np.column_stack([lx, ly, self.zr + dz])
+
+    def update(self, system, step) -> None:
+        """Move (and re-target) the rail-side markers of the wheels and the creep connectors."""
+        xb = step.x_bodies
+        xw = xb[self.wheel_body] + self.wheel_offsets[:, 0]
+        self.xw = xw
+        body, local = self.rail_place(xw, self.wheel_rail_y)
+        # on level rigid ground the rail point's x does not enter the gap or the creep terms:
+        # only markers on the span (or on a rail profile) move, plus those changing body
+        moving = (body != self.ground) | (body != self.current_body) | (self.profile is not None)
+        for k in np.flatnonzero(moving):
+            marker = self.wheels[k].contact.marker
+            if body[k] != self.current_body[k]:
+                system.retarget(marker, int(body[k]), int(self.vehicles.bodies[self.wheel_body[k]]))
+                system.set_axis(marker, self.normals[int(body[k])])
+                self.current_body[k] = body[k]
+            system.move_point(marker, local[k], 0)
+        if not self.wheelsets:
+            return
+        xs = xb[self.ws_body]
+        self.xs = xs
+        body, local = self.rail_place(xs, np.zeros(xs.size))
+        moving = (body != self.ground) | (body != self.creep_body)
+        for k in np.flatnonzero(moving):
+            ws = self.wheelsets[k]
+            if body[k] != self.creep_body[k]:
+                system.retarget(ws.rail_marker, int(body[k]))
+                for flange in ws.flanges:
+                    system.retarget(flange.marker, int(body[k]), int(self.vehicles.bodies[ws.body]))
+                self.creep_body[k] = body[k]
+            system.move_point(ws.rail_marker, local[k], None)
+            for flange in ws.flanges:
+                system.move_point(flange.marker, local[k], 0)
+
+    def after_static(self, system) -> None:
+        self.static_stiffness = self.stiffness.copy()   # the stiffness of the static solution
+        self.static_done = True
+        self.history.clear()
+        self.static_gap = [float(np.atleast_1d(system.sensor_value(s))[0]) for s in self.s_gap]
+
+    # --- outputs ---------------------------------------------------------------------------
+    def add_sensors(self, system) -> None:
+        self.s_gap = [system.object_sensor(w.contact.contact, "Distance") for w in self.wheels]
+        self.s_creep = [system.object_sensor(ws.connector, "ForceLocal") for ws in self.wheelsets]
+
+    def stiffness_at(self, t) -> np.ndarray:
+        """(n, n_wheels) normal stiffness in force at each output time (constant for the linear
+        law; the profile law rewrites it, and its history is recorded)."""
+        k = np.tile(self.static_stiffness, (t.size, 1))
+        for t_change, values in self.history:
+            k[t >= t_change - 1e-12] = values
+        return k
+
+    def wheel_forces(self, system, t):
+        """(Q (n, n_w) [N], lift (n, n_w) [m], Q at static equilibrium (n_w,) [N])."""
+        gap = np.column_stack([system.history(s)[1][:, 0] for s in self.s_gap])
+        rate = np.gradient(gap, t, axis=0) if t.size > 2 else np.zeros_like(gap)
+        stiffness = self.stiffness_at(t)
+        q = np.where(gap < 0, np.maximum(0.0, -stiffness * gap - self.damping * rate), 0.0)
+        q_static = np.array([max(0.0, -k * g) for k, g in zip(self.static_stiffness, self.static_gap)])
+        return q, np.maximum(gap, 0.0), q_static
+
+    def outputs(self, system, t, earlier: dict) -> dict:
+        spec = self.vehicles.spec
+        ds = {}
+        q, lift, q_static = self.wheel_forces(system, t)
+        names = {"names": [w.name for w in spec.wheels]}
+        ds["train/wheels/normal_force"] = Series(q, "N", "vertical wheel-rail contact force Q", names)
+        ds["train/wheels/static_normal_force"] = Series(q_static, "N", "Q at the static equilibrium", names,
+                                                        time_axis=False)
+        ds["train/wheels/lift"] = Series(lift, "m", "gap between wheel and rail, > 0 when the wheel is off the rail",
+                                         names)
+        y = np.zeros_like(q)
+        for k, ws in enumerate(self.wheelsets):
+            creep = system.history(self.s_creep[k])[1]
+            for j in ws.wheels:   # linear theory: both wheels of a wheelset share its creep force equally
+                if j is not None:
+                    y[:, j] = -0.5 * creep[:, 1]
+        ds["train/wheels/lateral_force"] = Series(y, "N", "lateral force Y of the rail on the wheel, +y", names)
+        return ds
+
+    def summary(self, ds) -> dict:
+        """max_wheel_unloading [-]: largest (Q0 - Q)/Q0; max_Y_over_Q [-] while Q > 0.1 Q0."""
+        q = ds["train/wheels/normal_force"].data
+        q0 = ds["train/wheels/static_normal_force"].data
+        y = ds["train/wheels/lateral_force"].data
+        unloading = float(np.max((q0[None, :] - q) / q0[None, :])) if q.size else np.nan
+        with np.errstate(divide="ignore", invalid="ignore"):
+            yq = np.where(q > 0.1 * q0[None, :], np.abs(y) / q, 0.0)
+        return {"max_wheel_unloading": unloading, "max_Y_over_Q": float(yq.max()) if yq.size else np.nan}
+
+
+class LinearContact(Component):
+    """The linear law (1:20 cone, linearised Hertz, Kalker creep): constant creep stiffness;
+    the creep damping ~ 1/V is rewritten when the speed changes by more than 1 %."""
+
+    name = "linear_contact"
+    updates_before_static = True
+    update_priority = 1   # after the drives, which set the step's speed
+
+    def build(self, system, ctx: Context) -> None:
+        self.contact = ctx["wheel_rail"]
+        self.last_speed = ctx.case.motion.velocity(0.0)
+
+    def update(self, system, step) -> None:
+        if not self.contact.wheelsets:
+            return
+        v = step.speed
+        if abs(v - self.last_speed) > 0.01 * max(abs(self.last_speed), 1.0):
+            for ws in self.contact.wheelsets:
+                system.set_damping(ws.connector, ws.law.creep_matrices(v)[1])
+            self.last_speed = v
+
+
+class ProfileContact(Component):
+    """The profile law (nonlinear/profile_contact.py), once per lagged update for all wheelsets
+    at once: secant conicity in the creep matrices, creep saturation, Hertz normal stiffness from
+    the local curvatures in series with the track, the tread contact angles' lateral force (and
+    the contact-angle spin force) on the wheelset and reversed on the rail, and flange stops."""
+
+    name = "profile_contact"
+    updates_before_static = True
+    update_priority = 1
+
+    def __init__(self, case):
+        nl = case.config["nonlinear"]
+        self.table = table_from_config(case.config)
+        self.mu, self.creep_law = nl["wheel_rail_friction"], nl["creep_law"]
+        self.flange_stiffness = nl["flange_stiffness"]
+        self.creep_state = {}    # per wheelset: (saturation factor, K[5,1], speed) last written
+        self.creep_cache, self.kalker_cache = {}, {}
+
+    def build(self, system, ctx: Context) -> None:
+        contact = self.contact = ctx["wheel_rail"]
+        veh = ctx["vehicles"]
+        zr = contact.zr
+        for ws in contact.wheelsets:
+            stops = []
+            x = float(veh.positions[ws.body, 0])
+            for sign in (-1.0, 1.0):   # left flange: axis -y, right flange: axis +y (nonlinear.profile_contact)
+                stops.append(system.add_unilateral_contact(
+                    veh.ground_coordinate, contact.ground, veh.bodies[ws.body], [x, 0.0, zr],
+                    [0.0, 0.0, -ws.law.wheel_radius], [0.0, sign, 0.0], self.flange_stiffness,
+                    1e-3 * self.flange_stiffness, offset=-self.table.flange_clearance))
+            ws.flanges = tuple(stops)
+            ws.tread_load = system.add_force(system.add_point(veh.bodies[ws.body], [0.0, 0.0, -ws.law.wheel_radius]))
+        laws = [ws.law for ws in contact.wheelsets]
+        self.e0 = np.array([law.contact_half_spacing for law in laws])
+        self.r0 = np.array([law.wheel_radius for law in laws])
+        self.q0 = np.array([law.static_wheel_load for law in laws])
+        self.track_stiffness = np.array([getattr(veh.spec.laws[w.name], "track_stiffness", 0.0)
+                                         for w in veh.spec.wheels], dtype=float)
+
+    def creep_base(self, law, speed: float):
+        """Creep matrices of a law at a speed, cached (the speed changes only with braking)."""
+        key = (id(law), round(speed, 3))
+        if key not in self.creep_cache:
+            if len(self.creep_cache) > 64:
+                self.creep_cache.clear()
+            self.creep_cache[key] = law.creep_matrices(speed)
+        return self.creep_cache[key]
+
+    def kalker(self, law):
+        """(f11, f22, f23) of a law, cached."""
+        if id(law) not in self.kalker_cache:
+            self.kalker_cache[id(law)] = law.kalker_creep()
+        return self.kalker_cache[id(law)]
+
+    def update(self, system, step) -> None:
+        contact = self.contact
+        if contact.wheelsets and step.slow_due:
+            self.apply(system, contact.xs, step.speed)
+
+    def apply(self, system, xs: np.ndarray, speed: float) -> None:
+        contact, table = self.contact, self.table
+        wheelsets = contact.wheelsets
+        gap = np.array([system.output(w.contact.contact, "Distance") for w in contact.wheels], dtype=float)
+        q_wheel = np.maximum(0.0, -contact.stiffness * gap)
+        u = np.array([system.output(ws.connector, "DisplacementLocal")[1] for ws in wheelsets])
+        fy = np.array([system.output(ws.connector, "ForceLocal")[1] for ws in wheelsets])
+        mz = np.array([system.output(ws.connector, "TorqueLocal")[2] for ws in wheelsets])
+        wl = np.array([ws.wheels[0] for ws in wheelsets])
+        wr = np.array([ws.wheels[1] for ws in wheelsets])
+        n_left, n_right = q_wheel[wl], q_wheel[wr]
+        e0, r0, q0 = self.e0, self.r0, self.q0
+        secant = table.secant_conicity(u)
+        n_mean = 0.5 * (n_left + n_right)
+        n_mean = np.where(n_mean > 0.0, n_mean, q0)  # before the static solution: the nominal load
+        f_wheel = 0.5 * np.hypot(fy, mz / e0)
+        factor = SATURATION[self.creep_law](f_wheel, self.mu * n_mean)
+        # Hertz with local curvatures, in series with the track: tangent stiffness at the current load
+        kh_left, kh_right = table.hertz_constants(u)
+        k_new = contact.stiffness.copy()
+        for kh, idx, n_w in ((kh_left, wl, n_left), (kh_right, wr, n_right)):
+            # before the static solution the loads are not known: the static wheel load; later a
+            # nearly unloaded or lifted wheel keeps 20 % of it
+            n_eff = np.maximum(n_w, 0.2 * q0) if contact.static_done else q0
+            k_h = 1.5 * kh ** (2 / 3) * n_eff ** (1 / 3)
+            k_t = self.track_stiffness[idx]
+            k_new[idx] = np.where(k_t > 0, 1.0 / (1.0 / k_h + 1.0 / np.where(k_t > 0, k_t, 1.0)), k_h)
+        changed_k = np.abs(k_new - contact.stiffness) > STIFFNESS_REWRITE * contact.stiffness
+        for j in np.flatnonzero(changed_k):
+            system.set_contact_stiffness(contact.wheels[j].contact, k_new[j])
+        if np.any(changed_k):
+            contact.stiffness = np.where(changed_k, k_new, contact.stiffness)
+            contact.history.append((system.time(), contact.stiffness.copy()))
+        a_left, a_right = table.tread_angles(u)
+        f23 = np.array([self.kalker(ws.law)[2] if ws.law.spin else 0.0 for ws in wheelsets])
+        f_tread = n_left * np.tan(a_left) - n_right * np.tan(a_right) \
+            + factor * spin_lateral_force(a_left, a_right, f23, r0)
+        for k, ws in enumerate(wheelsets):
+            K, D = self.creep_base(ws.law, speed)
+            f11 = self.kalker(ws.law)[0]
+            k51 = 2 * f11 * e0[k] * secant[k] / r0[k]
+            key = (factor[k], k51)
+            last = self.creep_state.get(k)
+            if last is None or abs(key[0] - last[0]) > CREEP_REWRITE * last[0] \
+                    or abs(key[1] - last[1]) > CREEP_REWRITE * abs(last[1]) or speed != last[2]:
+                K = K.copy()
+                K[5, 1] = k51
+                system.set_stiffness(ws.connector, factor[k] * K)
+                system.set_damping(ws.connector, factor[k] * D)
+                self.creep_state[k] = (key[0], key[1], speed)
+            system.set_load(ws.tread_load, [0.0, float(f_tread[k]), 0.0])
+        zero = np.zeros(xs.size)
+        contact.span.loads.add(xs, zero + contact.ecc, contact.zr, np.column_stack([zero, -f_tread, zero]))
+
+
+class RailProfileDamping(Component):
+    """Contact damping acts on the rate of penetration, whose rail part at a moving contact point
+    is dz_rail/dt = (local rate) + x' dz_rail/dx. The moving rail marker carries no rate of the
+    rail profile h(x), so c_n x' h'(x) is applied as a force pair: up on the wheel, down on the
+    segment under it. The deck's own train-induced slope needs no term: the contact normal turns
+    with the segment, so the relative rate already holds x' times that slope."""
+
+    name = "rail_profile_damping"
+    updates_before_static = True
+    update_priority = 2
+
+    def build(self, system, ctx: Context) -> None:
+        self.contact = ctx["wheel_rail"]
+        self.vehicles = ctx["vehicles"]
+
+    def rail_slope(self, xw: np.ndarray) -> np.ndarray:
+        """Slope dz/dx [-] of the rail profile under each wheel (derivative of its linear interpolation)."""
+        px, _, slopes = self.contact.profile
+        piece = np.searchsorted(px, xw, side="right") - 1
+        inside = (piece >= 0) & (piece < slopes.size)
+        return np.where(inside, slopes[np.clip(piece, 0, slopes.size - 1)], 0.0)
+
+    def update(self, system, step) -> None:
+        contact = self.contact
+        if contact.profile is None or all(w.damping_load is None for w in contact.wheels):
+            return
+        xw = contact.xw
+        vw = system.velocities()[self.vehicles.x_index][contact.wheel_body]
+        in_contact = np.array([system.output(w.contact.contact, "Distance") < 0 for w in contact.wheels])
+        f = np.where(in_contact, contact.damping * self.rail_slope(xw) * vw, 0.0)
+        for k, w in enumerate(contact.wheels):
+            if w.damping_load is not None:
+                system.set_load(w.damping_load, [0.0, 0.0, float(f[k])])
+        zero = np.zeros_like(f)
+        contact.span.loads.add(xw, contact.wheel_rail_y + contact.ecc, contact.zr, np.column_stack([zero, zero, -f]))

@@ -1,0 +1,408 @@
+"""The system layer: the only module that imports Exudyn and writes into an Exudyn system.
+
+Components (span, bearings, vehicles, contact laws, nonlinear elements, drives) describe what
+they need in the project's own terms (rigid bodies, body points, spring-dampers, joints,
+unilateral contacts, scalar coordinate elements, loads) and call the methods of ``System``; laws
+compute numbers only. Every method takes and returns SI values and plain indices.
+
+Solver choices (measured, see bench/ and shared/exudyn-notes.md): generalized-alpha with a
+sparse linear solver (Exudyn 1.13's default is dense, ~24x slower at train size), modified
+Newton with Jacobian reuse, no solution file (sensors are stored in memory).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import exudyn as exu
+import exudyn.itemInterface as ei
+import numpy as np
+
+from bridgetrain.errors import SolverError
+
+_OVT = exu.OutputVariableType
+VERSION = exu.__version__
+
+
+@dataclass
+class CoordinateElement:
+    """Indices of one scalar coordinate element (gap stops and/or dry friction): its relative-
+    coordinate marker, its connector and the data node holding the bristle state."""
+
+    marker: int
+    connector: int
+    data_node: int
+
+
+@dataclass
+class UnilateralContact:
+    """Indices of one unilateral contact along an axis: its relative-coordinate marker and the
+    contact object (its ``Distance`` output is the gap, < 0 in contact)."""
+
+    marker: int
+    contact: int
+
+
+def _floats(values) -> list[float]:
+    return [float(v) for v in values]
+
+
+class System:
+    """One Exudyn system (container and main system) behind project-level methods."""
+
+    def __init__(self):
+        self._container = exu.SystemContainer()
+        self.mbs = self._container.AddSystem()
+        self._retargeted = False
+
+    # --- building --------------------------------------------------------------------
+    def add_ground(self) -> int:
+        """The ground body (global frame); returns its object index."""
+        return self.mbs.AddObject(ei.ObjectGround())
+
+    def add_ground_coordinate(self) -> int:
+        """A fixed scalar coordinate (ground node) to attach coordinate connectors to; returns its marker."""
+        node = self.mbs.AddNode(ei.NodePointGround())
+        return self.mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+
+    def add_rigid_body(self, position, mass: float, inertia, center_of_mass=None) -> tuple[int, int]:
+        """A rigid body with its reference point at ``position`` [m] (Tait-Bryan xyz rotation
+        node: the rotations stay small here, far from the singularity at +-90 deg, and need no
+        Euler-parameter constraint), mass [kg], inertia tensor [kg m2] as (Ixx, Iyy, Izz, Iyz,
+        Ixz, Ixy) and the COG at ``center_of_mass`` [m] from the reference point; (node, body)."""
+        node = self.mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[*_floats(position), 0, 0, 0]))
+        extra = {} if center_of_mass is None else {"centerOfMass": _floats(center_of_mass)}
+        body = self.mbs.AddObject(ei.ObjectRigidBody(nodeNumber=node, mass=float(mass), inertia=_floats(inertia), **extra))
+        return node, body
+
+    def add_frame(self, body: int, local) -> int:
+        """A body-fixed frame (position and orientation) at ``local`` [m] in body axes; its marker."""
+        return self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=int(body), localPosition=_floats(local)))
+
+    def add_point(self, body: int, local) -> int:
+        """A body point (position only) at ``local`` [m] in body axes; its marker."""
+        return self.mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=int(body), localPosition=_floats(local)))
+
+    def add_gravity(self, body: int, gravity: float) -> int:
+        """Weight of a body, acceleration ``gravity`` [m s-2] along -z; its load."""
+        mm = self.mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=int(body)))
+        return self.mbs.AddLoad(ei.LoadMassProportional(markerNumber=mm, loadVector=[0, 0, -float(gravity)]))
+
+    def add_force(self, marker: int, vector=(0.0, 0.0, 0.0)) -> int:
+        """A force [N] (global axes) at a frame or point marker; its load (rewritten by ``set_load``)."""
+        return self.mbs.AddLoad(ei.LoadForceVector(markerNumber=int(marker), loadVector=_floats(vector)))
+
+    def add_torque(self, marker: int, vector=(0.0, 0.0, 0.0), body_fixed: bool = False) -> int:
+        """A torque [N m] at a frame marker (global axes, or body axes with ``body_fixed``); its load."""
+        return self.mbs.AddLoad(ei.LoadTorqueVector(markerNumber=int(marker), loadVector=_floats(vector),
+                                                    bodyFixed=bool(body_fixed)))
+
+    def add_spring_damper(self, frame0: int, frame1: int, stiffness, damping) -> int:
+        """A 6-DOF linear spring-damper between two frames: force and moment = K (u, phi) + D rates,
+        K and D (6, 6) in frame-0 axes [N/m, N m/rad, ...]; its object."""
+        return self.mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[int(frame0), int(frame1)], stiffness=np.asarray(stiffness, dtype=float),
+            damping=np.asarray(damping, dtype=float)))
+
+    def add_joint(self, frame0: int, frame1: int, constrained) -> int:
+        """A rigid joint holding the translations (first three) and rotations (last three) flagged
+        in ``constrained`` (six 0/1); its object (the reaction is ``output(o, "ForceLocal")``)."""
+        return self.mbs.AddObject(ei.ObjectJointGeneric(markerNumbers=[int(frame0), int(frame1)],
+                                                        constrainedAxes=[int(c) for c in constrained]))
+
+    def add_cartesian_spring(self, point0: int, point1: int, stiffness, damping=(0.0, 0.0, 0.0)) -> int:
+        """Three uncoupled springs (x, y, z) [N/m] between two points; its object (output ``Force``)."""
+        return self.mbs.AddObject(ei.ObjectConnectorCartesianSpringDamper(
+            markerNumbers=[int(point0), int(point1)], stiffness=_floats(stiffness), damping=_floats(damping)))
+
+    def add_coordinate_constraint(self, ground_coordinate: int, node: int, coordinate: int, offset: float = 0.0) -> int:
+        """Hold one node coordinate at ``offset`` (rewritten by ``set_offset``); its object."""
+        mq = self.mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=int(node), coordinate=int(coordinate)))
+        return self.mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[int(ground_coordinate), mq],
+                                                               offset=float(offset)))
+
+    def add_unilateral_contact(self, ground_coordinate: int, body0: int, body1: int, local0, local1, axis,
+                               stiffness: float, damping: float, offset: float = 0.0) -> UnilateralContact:
+        """Penalty contact on g = (p1 - p0) . axis - offset (axis in body-0 axes): force
+        -k g - c g' while g < 0, none while g > 0 (Exudyn ObjectContactCoordinate, active set)."""
+        rel = self.mbs.AddMarker(ei.MarkerBodiesRelativeTranslationCoordinate(
+            bodyNumbers=[int(body0), int(body1)], localPosition0=_floats(local0), localPosition1=_floats(local1),
+            axis0=_floats(axis)))
+        data = self.mbs.AddNode(ei.NodeGenericData(initialCoordinates=[0.0], numberOfDataCoordinates=1))
+        extra = {"offset": float(offset)} if offset else {}
+        obj = self.mbs.AddObject(ei.ObjectContactCoordinate(
+            markerNumbers=[int(ground_coordinate), rel], nodeNumber=data, contactStiffness=float(stiffness),
+            contactDamping=float(damping), **extra))
+        return UnilateralContact(rel, obj)
+
+    def add_coordinate_element(self, body0: int, body1: int, local0, local1, axis, rotation: bool = False,
+                               spring: float = 0.0, stops=None, friction=None) -> CoordinateElement:
+        """A scalar element on s = (p1 - p0) . axis (axis in body-0 axes), or with ``rotation``
+        on the relative rotation about that axis (force -> torque [N m], per radian), in C++
+        (Exudyn CoordinateSpringDamperExt): a linear ``spring`` [N/m], limit ``stops`` = (lower,
+        upper, stiffness, damping) and bristle ``friction`` = (limit, sticking stiffness,
+        sticking damping); nothing runs Python in the Newton loop."""
+        ground = self.add_ground_coordinate()
+        marker = ei.MarkerBodiesRelativeRotationCoordinate if rotation else ei.MarkerBodiesRelativeTranslationCoordinate
+        rel = self.mbs.AddMarker(marker(
+            bodyNumbers=[int(body0), int(body1)], localPosition0=_floats(local0), localPosition1=_floats(local1),
+            axis0=_floats(axis)))
+        data = self.mbs.AddNode(ei.NodeGenericData(initialCoordinates=[0.0, 0.0, 0.0], numberOfDataCoordinates=3))
+        params = {"stiffness": float(spring)}
+        if stops is not None:
+            lower, upper, k, c = stops
+            params.update(useLimitStops=True, limitStopsLower=float(lower), limitStopsUpper=float(upper),
+                          limitStopsStiffness=float(k), limitStopsDamping=float(c))
+        if friction is not None:
+            limit, k_stick, c_stick = friction
+            # Exudyn decides at assembly whether the element has friction at all: the limit must
+            # be > 0 (1e-6 N stands in for 0) for the bristle state to exist
+            params.update(dynamicFrictionForce=max(float(limit), 1e-6), stickingStiffness=float(k_stick),
+                          stickingDamping=float(c_stick), frictionProportionalZone=0.0, exponentialDecayStatic=1e-3)
+        obj = self.mbs.AddObject(ei.ObjectConnectorCoordinateSpringDamperExt(
+            markerNumbers=[ground, rel], nodeNumber=data, **params))
+        return CoordinateElement(rel, obj, data)
+
+    # --- per-step writes ---------------------------------------------------------------
+    def set_load(self, load: int, vector) -> None:
+        """New force [N] or torque [N m] vector of a load."""
+        self.mbs.SetLoadParameter(int(load), "loadVector", _floats(vector))
+
+    def set_active(self, obj: int, active: bool) -> None:
+        """Switch a connector or joint on or off."""
+        self.mbs.SetObjectParameter(int(obj), "activeConnector", bool(active))
+
+    def set_offset(self, obj: int, offset: float) -> None:
+        """New prescribed value [m] of a coordinate constraint."""
+        self.mbs.SetObjectParameter(int(obj), "offset", float(offset))
+
+    def connector_matrices(self, obj: int) -> tuple[np.ndarray, np.ndarray]:
+        """(stiffness, damping) of a spring-damper."""
+        k = np.asarray(self.mbs.GetObjectParameter(int(obj), "stiffness"), dtype=float).copy()
+        c = np.asarray(self.mbs.GetObjectParameter(int(obj), "damping"), dtype=float).copy()
+        return k, c
+
+    def set_stiffness(self, obj: int, stiffness) -> None:
+        """New stiffness (6, 6) of a spring-damper."""
+        self.mbs.SetObjectParameter(int(obj), "stiffness", np.asarray(stiffness, dtype=float))
+
+    def set_damping(self, obj: int, damping) -> None:
+        """New damping (6, 6) of a spring-damper."""
+        self.mbs.SetObjectParameter(int(obj), "damping", np.asarray(damping, dtype=float))
+
+    def set_contact_stiffness(self, contact: UnilateralContact, stiffness: float) -> None:
+        """New penalty stiffness [N/m] of a unilateral contact."""
+        self.mbs.SetObjectParameter(contact.contact, "contactStiffness", float(stiffness))
+
+    def set_friction_limit(self, element: CoordinateElement, limit: float) -> None:
+        """New friction limit mu N [N] (torque [N m] for a rotational element), at least 0."""
+        self.mbs.SetObjectParameter(element.connector, "dynamicFrictionForce", float(max(limit, 0.0)))
+
+    def move_point(self, marker: int, local, which: int = 0) -> None:
+        """Move a frame marker's point (``which`` None) or a relative marker's point ``which``
+        (0 or 1) to ``local`` [m] in its body's axes."""
+        name = "localPosition" if which is None else f"localPosition{which}"
+        self.mbs.SetMarkerParameter(int(marker), name, _floats(local))
+
+    def retarget(self, marker: int, body0: int, body1: int | None = None) -> None:
+        """Put a frame marker on ``body0`` or a relative marker between ``body0`` and ``body1``;
+        the system's index lists are rebuilt at the end of the step (``finish_step``)."""
+        if body1 is None:
+            self.mbs.SetMarkerParameter(int(marker), "bodyNumber", int(body0))
+        else:
+            self.mbs.SetMarkerParameter(int(marker), "bodyNumbers", [int(body0), int(body1)])
+        self._retargeted = True
+
+    def set_axis(self, marker: int, axis) -> None:
+        """New axis (body-0 axes) of a relative-coordinate marker."""
+        self.mbs.SetMarkerParameter(int(marker), "axis0", _floats(axis))
+
+    def finish_step(self) -> bool:
+        """After a step's writes: rebuild the local-to-global lists if a marker changed body
+        (mandatory in Exudyn: results are silently wrong otherwise). True when it did."""
+        if not self._retargeted:
+            return False
+        self.mbs.AssembleLTGLists()
+        self._retargeted = False
+        return True
+
+    # --- reading the state -----------------------------------------------------------
+    def time(self) -> float:
+        """Current simulated time [s]."""
+        return self.mbs.systemData.GetTime()
+
+    def coordinates(self) -> np.ndarray:
+        """Current ODE2 coordinates (displacements from the reference)."""
+        return np.asarray(self.mbs.systemData.GetODE2Coordinates())
+
+    def velocities(self) -> np.ndarray:
+        """Current ODE2 velocities."""
+        return np.asarray(self.mbs.systemData.GetODE2Coordinates_t())
+
+    def node_index(self, node: int) -> int:
+        """Index of a node's first coordinate in the ODE2 vector."""
+        return int(self.mbs.GetNodeODE2Index(int(node)))
+
+    def output(self, obj: int, variable: str):
+        """An object's output (``variable`` an Exudyn output name, e.g. "ForceLocal", "Distance")."""
+        return self.mbs.GetObjectOutput(int(obj), getattr(_OVT, variable))
+
+    def body_point_output(self, body: int, variable: str, local) -> np.ndarray:
+        return np.asarray(self.mbs.GetObjectOutputBody(int(body), getattr(_OVT, variable), localPosition=_floats(local)))
+
+    def node_output(self, node: int, variable: str) -> np.ndarray:
+        return np.asarray(self.mbs.GetNodeOutput(int(node), getattr(_OVT, variable)))
+
+    def initial_velocities(self) -> np.ndarray:
+        return np.asarray(self.mbs.systemData.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial)).copy()
+
+    def set_initial_velocities(self, v) -> None:
+        self.mbs.systemData.SetODE2Coordinates_t(_floats(v), configuration=exu.ConfigurationType.Initial)
+
+    def initial_coordinates(self) -> np.ndarray:
+        return np.asarray(self.mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial)).copy()
+
+    def set_initial_coordinates(self, q) -> None:
+        self.mbs.systemData.SetODE2Coordinates(_floats(q), configuration=exu.ConfigurationType.Initial)
+
+    def start_sticking(self, elements) -> None:
+        """Start friction elements sticking at their current relative coordinate (call after the
+        static solution): the bristle state otherwise starts at 0 and the first step would see
+        the whole static deflection as a bristle stretch."""
+        if not elements:
+            return
+        initial = exu.ConfigurationType.Initial
+        sd = self.mbs.systemData
+        data = np.array(sd.GetDataCoordinates(configuration=initial), dtype=float)
+        for el in elements:
+            idx = sd.GetNodeLTGData(el.data_node)
+            data[idx[0]] = 0.0  # stick
+            data[idx[1]] = float(self.output(el.connector, "Displacement"))
+        sd.SetDataCoordinates(data.tolist(), configuration=initial)
+
+    # --- sensors ---------------------------------------------------------------------
+    def body_sensor(self, body: int, local, variable: str) -> int:
+        """In-memory sensor of a body point's Position/Velocity/Acceleration (global axes)."""
+        return self.mbs.AddSensor(ei.SensorBody(
+            bodyNumber=int(body), localPosition=_floats(local), outputVariableType=getattr(_OVT, variable),
+            storeInternal=True, writeToFile=False))
+
+    def node_sensor(self, node: int, variable: str) -> int:
+        """In-memory sensor of a node quantity (Displacement, Rotation, Velocity, ...)."""
+        return self.mbs.AddSensor(ei.SensorNode(
+            nodeNumber=int(node), outputVariableType=getattr(_OVT, variable), storeInternal=True, writeToFile=False))
+
+    def object_sensor(self, obj: int, variable: str) -> int:
+        """In-memory sensor of an object output (e.g. a connector's Force)."""
+        return self.mbs.AddSensor(ei.SensorObject(
+            objectNumber=int(obj), outputVariableType=getattr(_OVT, variable), storeInternal=True, writeToFile=False))
+
+    def history(self, sensor: int) -> tuple[np.ndarray, np.ndarray]:
+        """(time (n,), values (n, k)) stored by an in-memory sensor."""
+        data = np.asarray(self.mbs.GetSensorStoredData(sensor))
+        return data[:, 0], data[:, 1:]
+
+    def sensor_value(self, sensor: int) -> np.ndarray:
+        """Current value of a sensor (e.g. at the static equilibrium)."""
+        return np.asarray(self.mbs.GetSensorValues(sensor), dtype=float)
+
+    # --- solving ---------------------------------------------------------------------
+    def assemble(self) -> None:
+        self.mbs.Assemble()
+
+    def set_pre_step(self, function) -> None:
+        """Call ``function(t)`` at the start of every step (t = end-of-step time [s])."""
+        def pre_step(_mbs, t):
+            function(t)
+            return True
+        self.mbs.SetPreStepUserFunction(pre_step)
+
+    def solve_static(self) -> None:
+        """Static equilibrium under the current loads, written to the initial values.
+
+        Relative residual 1e-7 first; long trains with many stiff nonlinear elements reach a
+        round-off floor near 1e-6 (measured: 10 wagons with every nonlinear element), so a
+        second attempt accepts 1e-5 (a residual of ~10 N against MN of dead load)."""
+        message = ""
+        for tolerance in (1e-7, 1e-5):
+            try:
+                if self.mbs.SolveStatic(static_settings(tolerance), updateInitialValues=True):
+                    return
+            except Exception as exc:  # Exudyn raises its own SolverError from C++
+                message = f": {exc}"
+        raise SolverError(f"static equilibrium under dead load not found{message}", 0.0)
+
+    def solve_dynamic(self, end_time: float, time_step: float, spectral_radius: float, output_step: float = 0.0) -> None:
+        """Fixed-step generalized-alpha run; raise SolverError with the time reached if it fails."""
+        settings = dynamic_settings(end_time, time_step, spectral_radius, output_step)
+        try:
+            ok = self.mbs.SolveDynamic(settings)
+        except Exception as exc:  # Exudyn raises plain exceptions from C++
+            raise SolverError(f"dynamic solver failed: {exc}", self.time()) from None
+        if not ok:
+            raise SolverError("dynamic solver did not converge", self.time())
+
+    def solver_statistics(self) -> dict:
+        """Steps, Newton iterations, Jacobian updates and discontinuous iterations of the last run."""
+        solver = self.mbs.sys.get("dynamicSolver") if hasattr(self.mbs, "sys") else None
+        if solver is None:
+            return {}
+        it = solver.it
+        return {"steps": int(it.currentStepIndex), "newton_iterations": int(it.newtonStepsCount),
+                "jacobian_updates": int(it.newtonJacobiCount),
+                "discontinuous_iterations": int(it.discontinuousIterationsCount)}
+
+    def linearized_modes(self):
+        """Undamped modes of the assembled system at its initial configuration.
+
+        Returns (frequencies [Hz], mode shapes (n_ode2, n_modes)) of the system projected into
+        the null space of its algebraic constraints (bearings): M_r, K_r from Exudyn's
+        linearisation, shapes mapped back to the ODE2 coordinates."""
+        from scipy.linalg import eigh
+
+        M, K, _D, _C, N = self.mbs.ComputeLinearizedSystem(
+            projectIntoConstraintNullspace=True, returnConstraintJacobian=True, returnConstraintNullspace=True)
+        w2, v = eigh(np.asarray(K), np.asarray(M))
+        order = np.argsort(w2)
+        w2, v = w2[order], v[:, order]
+        N = np.asarray(N)
+        shapes = N.T @ v if N.size else v
+        return np.sqrt(np.abs(w2)) / (2 * np.pi), shapes
+
+
+def _silence(settings) -> None:
+    settings.solution.file.write = False
+    settings.solution.sensors.active = True  # needed for storeInternal sensors
+    settings.solution.restart.write = False
+    settings.timeIntegration.verboseMode = 0
+    settings.staticSolver.verboseMode = 0
+    settings.show.computationTime = False
+    settings.show.statistics = False
+
+
+def static_settings(relative_tolerance: float = 1e-7):
+    """Settings for the dead-load static solution (sparse, tight tolerance)."""
+    s = exu.SimulationSettings()
+    _silence(s)
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    s.staticSolver.newton.relativeTolerance = relative_tolerance
+    s.staticSolver.newton.absoluteTolerance = 1e-6
+    return s
+
+
+def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, output_step: float):
+    """Implicit generalized-alpha settings for a fixed-step run."""
+    s = exu.SimulationSettings()
+    _silence(s)
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    ti = s.timeIntegration
+    ti.endTime = float(end_time)
+    ti.numberOfSteps = max(1, int(round(end_time / time_step)))
+    ti.generalizedAlpha.spectralRadius = float(spectral_radius)
+    ti.generalizedAlpha.computeInitialAccelerations = True
+    ti.newton.useModifiedNewton = True
+    ti.newton.relativeTolerance = 1e-6  # measured: deck and wheel peaks change < 1e-5 vs 1e-8, 30 % faster
+    ti.newton.absoluteTolerance = 1e-2  # N; round-off floor of the span system is ~1e-3 N
+    ti.adaptiveStep = False
+    ti.discontinuous.useRecommendedStepSize = False
+    s.solution.sensors.writePeriod = float(output_step) if output_step > 0 else float(time_step)
+    return s

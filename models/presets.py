@@ -57,10 +57,13 @@ def wagon_preset(name: str) -> dict:
     shipped presets (models/data/wagons/*.toml)."""
     if name.endswith(".toml"):
         from pathlib import Path
+        from bridgetrain.models.wagon_schema import validate_wagon
         try:
-            return tomllib.loads(Path(name).read_text(encoding="utf-8"))
-        except (OSError, tomllib.TOMLDecodeError) as exc:
-            raise ConfigError("train.wagon", name, "a readable wagon parameter file (TOML)", str(exc)) from None
+            data = tomllib.loads(Path(name).read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+            raise ConfigError("train.wagon", name, "a readable wagon parameter file (TOML, UTF-8)", str(exc)) from None
+        validate_wagon(data, _load("wagons", "12-132-loaded"), name)
+        return data
     if name not in wagon_names():
         raise ConfigError("train.wagon", name, "a wagon preset", closest(name, wagon_names()))
     return _load("wagons", name)

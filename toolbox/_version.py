@@ -2,7 +2,7 @@
 __version__ = "0.1.0"
 
 
-def exudyn_version() -> str:
+def solver_version() -> str:
     """Installed Exudyn version, read from the package metadata (importing Exudyn is not needed)."""
     from importlib.metadata import PackageNotFoundError, version
 

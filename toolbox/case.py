@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -18,14 +18,18 @@ class Case:
 
     Build with ``Case.default()``, ``Case.from_toml(path)``, ``Case.from_dict(raw)`` or
     ``case.with_changes({"motion.speed": "90 km/h"})``; invalid input raises ``ConfigError``.
+    ``config`` is the resolved dictionary; ``user`` what was written (presets and defaults not
+    filled in), from which every change is resolved anew, so explicit keys survive a change of
+    preset and derived keys follow it.
     """
 
     config: dict
+    user: dict = field(default_factory=dict, compare=False)
 
     # --- constructors ----------------------------------------------------------------
     @classmethod
     def from_dict(cls, raw: dict | None = None) -> "Case":
-        return cls(cfg.resolve(raw or {}))
+        return cls(cfg.resolve(raw or {}), copy.deepcopy(raw or {}))
 
     @classmethod
     def default(cls) -> "Case":
@@ -43,21 +47,9 @@ class Case:
         return cls.from_dict(cfg.parse_toml_text(text))
 
     def with_changes(self, changes: dict) -> "Case":
-        """A new case with ``{"section.key": value}`` changes, re-validated.
-
-        Changing a bridge preset or the train generator keys re-derives what depends on them.
-        """
-        raw = copy.deepcopy(self.config)
-        ch = _overrides_to_dict(changes)
-        if "preset" in ch.get("bridge", {}):  # a new preset replaces the preset-filled keys
-            raw["bridge"] = {}
-        if set(ch.get("train", {})) & {"kind", "name", "wagon", "wagons"} and not \
-                set(ch.get("train", {})) & {"axle_positions", "axle_loads"}:
-            raw["train"].pop("axle_positions", None)
-            raw["train"].pop("axle_loads", None)
-            if "name" not in ch.get("train", {}):
-                raw["train"]["name"] = ""
-        return Case.from_dict(cfg.merge(raw, ch))
+        """A new case with ``{"section.key": value}`` changes on top of what the user wrote,
+        resolved and validated anew (a new bridge preset fills the keys the user did not set)."""
+        return Case.from_dict(cfg.merge(copy.deepcopy(self.user), _overrides_to_dict(changes)))
 
     # --- views -------------------------------------------------------------------------
     @property

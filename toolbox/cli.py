@@ -1,4 +1,4 @@
-"""Command line: ``bridgetrain run | modes | sweep | info``.
+"""Command line: ``bridgetrain run | modes | sweep | study | report | info | keys | check``.
 
 Exit codes: 0 success, 1 a run failed (recorded in the file), 2 bad input (nothing written).
 """
@@ -59,6 +59,8 @@ def _parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("info", help="describe a results file")
     sp.add_argument("file")
     sub.add_parser("keys", help="list every configuration key with unit, range and meaning")
+    sp = sub.add_parser("check", help="validate a configuration and print it resolved (writes nothing)")
+    common(sp, output=False)
     return p
 
 
@@ -68,10 +70,17 @@ def main(argv=None) -> int:
                         format="%(message)s")
     try:
         return {"run": _cmd_run, "modes": _cmd_modes, "sweep": _cmd_sweep, "info": _cmd_info,
-                "keys": _cmd_keys, "study": _cmd_study, "report": _cmd_report}[args.command](args)
+                "keys": _cmd_keys, "check": _cmd_check, "study": _cmd_study, "report": _cmd_report}[args.command](args)
     except ConfigError as exc:
         print(f"bridgetrain: error: {exc}", file=sys.stderr)
         return 2
+
+
+def _cmd_check(args) -> int:
+    """Validate CONFIG (and --set) with the parameter layer only, print the resolved TOML."""
+    case = _case(args)
+    print(case.toml, end="")
+    return 0
 
 
 def _case(args):

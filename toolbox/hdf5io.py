@@ -49,11 +49,11 @@ def check_writable(path) -> Path:
 def write_header(file, complete: bool):
     """The root attributes every bridgetrain file has (format, versions, creation time,
     complete); returns the attribute set for more."""
-    from bridgetrain._version import exudyn_version
+    from bridgetrain._version import solver_version
 
     a = file.attrs
     a["format"], a["format_version"] = FORMAT, FORMAT_VERSION
-    a["bridgetrain_version"], a["exudyn_version"] = __version__, exudyn_version()
+    a["bridgetrain_version"], a["exudyn_version"] = __version__, solver_version()
     a["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
     a["complete"] = bool(complete)
     return a

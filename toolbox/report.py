@@ -90,8 +90,8 @@ def _table_page(rows, phi2, limit, deck):
 def _title_page(f, case, path):
     import matplotlib.pyplot as plt
     from bridgetrain._version import __version__
-    from bridgetrain._version import exudyn_version
-    VERSION = exudyn_version()
+    from bridgetrain._version import solver_version
+    VERSION = solver_version()
     a = f.attrs
     cfg = case.config
     config_hash = hashlib.sha256(_text(f["config"][()]).encode()).hexdigest()[:16]

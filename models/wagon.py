@@ -31,7 +31,7 @@ def wagon_preset_data(name: str) -> dict:
     return data
 
 
-def wagon_spec(preset: str, tag: str, gravity: float = G, clearances: bool = False,
+def wagon_spec(preset: str, tag: str, clearances: bool = False,
                friction: bool = False) -> VehicleSpec:
     """The wagon ``preset`` centred at x = 0 on the rails (z = 0 at the top of rail).
 

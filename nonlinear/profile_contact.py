@@ -91,11 +91,14 @@ def wheel_profile(name: str, path: str = "") -> WheelProfile:
 @lru_cache(maxsize=None)
 def profile_contact_table(gauge: float, back_to_back: float, tape_offset: float, wheel: str = "S1002",
                           rail: str = "UIC60", inclination: str = "1:40", wheel_file: str = "",
-                          rail_file: str = "", raw_rail: bool = True) -> ProfileContactTable:
+                          rail_file: str = "", raw_rail: bool = True,
+                          wheel_radius: float = 0.475) -> ProfileContactTable:
     """Contact table for wheels (back-to-back and tape-circle offset [m]; ``wheel`` "S1002" or
     "file") on rails (``rail`` "UIC60", "R65", "UIC60-arcs" or "file", canted ``inclination``
     "1:40" or "1:20") at track gauge [m] (measured 14 mm below the rail top). UIC60 at 1:40 is
-    the shipped profile as it is (``raw_rail``), so the benchmark geometry is not re-sampled."""
+    the shipped profile as it is (``raw_rail``), so the benchmark geometry is not re-sampled.
+    ``wheel_radius`` [m]: the nominal rolling radius r0 of the wheel (the Hertz constants'
+    longitudinal curvature); 0.475 m (950 mm wheels) when not given."""
     profile = wheel_profile(wheel, wheel_file)
     if rail == "UIC60" and inclination == "1:40" and raw_rail:
         rail = uic60_1_40()
@@ -108,12 +111,12 @@ def profile_contact_table(gauge: float, back_to_back: float, tape_offset: float,
     dr, angle, y_contact = contact_table(rail, tape_circle, u, profile)
     flange = u[(u > 0) & (np.abs(angle) > FLANGE_ANGLE)]
     clearance = float(flange[0]) if flange.size else 15.0
-    kh = hertz_constants_along(rail, tape_circle, u, y_contact, profile)
+    kh = hertz_constants_along(rail, tape_circle, u, y_contact, profile, wheel_radius)
     return ProfileContactTable(u * 1e-3, dr * 1e-3, angle, clearance * 1e-3, kh)
 
 
 def hertz_constants_along(rail: np.ndarray, tape_circle: float, u, y_contact, wheel: WheelProfile,
-                          r0: float = 0.475) -> np.ndarray:
+                          r0: float) -> np.ndarray:
     """K_h [N/m^1.5] at each contact point (nonlinear/hertz.py) from the local curvatures:
     rolling radius r0 + F along x; across, the rail's curvature z_r'' (convex > 0) and the
     wheel's -F'' (the S1002 tread is concave), both from the profiles (z down). Where the
@@ -175,4 +178,4 @@ def table_from_config(config: dict) -> ProfileContactTable:
     bogie = wagon_preset(config["train"]["wagon"])["bogie"]
     return profile_contact_table(config["track"]["gauge"], bogie["back_to_back"], bogie["tape_circle_offset"],
                                  nl["wheel_profile"], nl["rail_profile"], nl["rail_inclination"],
-                                 nl["wheel_profile_file"], nl["rail_profile_file"])
+                                 nl["wheel_profile_file"], nl["rail_profile_file"], wheel_radius=bogie["wheel_radius"])

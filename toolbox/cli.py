@@ -226,7 +226,7 @@ def _cmd_info(args) -> int:
     return 0
 
 
-def _cmd_keys(args) -> int:
+def _cmd_keys(_args) -> int:
     from bridgetrain.config import describe_keys
     print(describe_keys())
     return 0

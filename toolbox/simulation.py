@@ -16,7 +16,7 @@ import time as _time
 
 from bridgetrain.case import Case
 from bridgetrain.components import components_for
-from bridgetrain.components.base import Context, Step
+from bridgetrain.components.base import Component, Context, Step
 from bridgetrain.errors import SolverError
 from bridgetrain.result import Result, Series
 from bridgetrain.system import System
@@ -33,7 +33,9 @@ class Simulation:
         self.ctx = Context(case)
         self.components = components_for(case)
         order = sorted(range(len(self.components)), key=lambda k: (self.components[k].update_priority, k))
-        self.updating = [self.components[k] for k in order]
+        self.updating = [self.components[k] for k in order if type(self.components[k]).update is not Component.update]
+        self.updating_before_static = [c for c in self.updating if c.updates_before_static]
+        self.ending = [c for c in self.components if type(c).end_step is not Component.end_step]
         self.last_slow = -1.0
 
     def each(self, phase: str, *args) -> None:
@@ -47,10 +49,9 @@ class Simulation:
         if slow:
             self.last_slow = t
         step = Step(t, slow)
-        active = [c for c in self.updating if c.updates_before_static or not before_static]
-        for component in active:
+        for component in (self.updating_before_static if before_static else self.updating):
             component.update(self.system, step)
-        for component in self.components:
+        for component in self.ending:
             component.end_step(self.system, step)
         self.system.finish_step()
 

@@ -23,6 +23,17 @@ _OVT = exu.OutputVariableType
 VERSION = exu.__version__
 
 
+class _Variables(dict):
+    """Exudyn output variable types by name, looked up once (outputs are read every step)."""
+
+    def __missing__(self, name):
+        value = self[name] = getattr(_OVT, name)
+        return value
+
+
+_VAR = _Variables()
+
+
 @dataclass
 class CoordinateElement:
     """Indices of one scalar coordinate element (gap stops and/or dry friction): its relative-
@@ -244,13 +255,13 @@ class System:
 
     def output(self, obj: int, variable: str):
         """An object's output (``variable`` an Exudyn output name, e.g. "ForceLocal", "Distance")."""
-        return self.mbs.GetObjectOutput(int(obj), getattr(_OVT, variable))
+        return self.mbs.GetObjectOutput(int(obj), _VAR[variable])
 
     def body_point_output(self, body: int, variable: str, local) -> np.ndarray:
-        return np.asarray(self.mbs.GetObjectOutputBody(int(body), getattr(_OVT, variable), localPosition=_floats(local)))
+        return np.asarray(self.mbs.GetObjectOutputBody(int(body), _VAR[variable], localPosition=_floats(local)))
 
     def node_output(self, node: int, variable: str) -> np.ndarray:
-        return np.asarray(self.mbs.GetNodeOutput(int(node), getattr(_OVT, variable)))
+        return np.asarray(self.mbs.GetNodeOutput(int(node), _VAR[variable]))
 
     def initial_velocities(self) -> np.ndarray:
         return np.asarray(self.mbs.systemData.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial)).copy()
@@ -283,18 +294,18 @@ class System:
     def body_sensor(self, body: int, local, variable: str) -> int:
         """In-memory sensor of a body point's Position/Velocity/Acceleration (global axes)."""
         return self.mbs.AddSensor(ei.SensorBody(
-            bodyNumber=int(body), localPosition=_floats(local), outputVariableType=getattr(_OVT, variable),
+            bodyNumber=int(body), localPosition=_floats(local), outputVariableType=_VAR[variable],
             storeInternal=True, writeToFile=False))
 
     def node_sensor(self, node: int, variable: str) -> int:
         """In-memory sensor of a node quantity (Displacement, Rotation, Velocity, ...)."""
         return self.mbs.AddSensor(ei.SensorNode(
-            nodeNumber=int(node), outputVariableType=getattr(_OVT, variable), storeInternal=True, writeToFile=False))
+            nodeNumber=int(node), outputVariableType=_VAR[variable], storeInternal=True, writeToFile=False))
 
     def object_sensor(self, obj: int, variable: str) -> int:
         """In-memory sensor of an object output (e.g. a connector's Force)."""
         return self.mbs.AddSensor(ei.SensorObject(
-            objectNumber=int(obj), outputVariableType=getattr(_OVT, variable), storeInternal=True, writeToFile=False))
+            objectNumber=int(obj), outputVariableType=_VAR[variable], storeInternal=True, writeToFile=False))
 
     def history(self, sensor: int) -> tuple[np.ndarray, np.ndarray]:
         """(time (n,), values (n, k)) stored by an in-memory sensor."""

@@ -4,7 +4,6 @@ from __future__ import annotations
 import configparser
 from pathlib import Path
 
-import bridgetrain
 from bridgetrain.models import presets
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -49,7 +49,7 @@ TRAIN_KINDS: dict[str, Callable] = {
 }
 
 CONTACT_LAWS: dict[str, Callable] = {
-    "linear": lambda case: LinearContact(),
+    "linear": lambda _case: LinearContact(),
     "profile": ProfileContact,
 }
 

@@ -65,11 +65,12 @@ class NormalForceSource:
         self.obj, self.force, self.component, self.rate = obj, force, component, rate
 
     def normal(self, system) -> float:
-        value = np.atleast_1d(system.output(self.obj, self.force))
-        return abs(float(value[self.component]))
+        value = system.output(self.obj, self.force)
+        return abs(float(value[self.component] if self.component is not None else value))
 
     def closing(self, system) -> bool:
-        return float(np.atleast_1d(system.output(self.obj, self.rate))[self.component]) > 0.0
+        value = system.output(self.obj, self.rate)
+        return float(value[self.component] if self.component is not None else value) > 0.0
 
 
 class FrictionElements(Component):
@@ -102,7 +103,7 @@ class FrictionElements(Component):
         if name in veh.connection_of:
             return NormalForceSource(veh.connection_of[name], "ForceLocal", 2, "VelocityLocal")
         if gaps is not None and name in gaps.element_of:
-            return NormalForceSource(gaps.element_of[name].connector, "Force", 0, "Velocity")
+            return NormalForceSource(gaps.element_of[name].connector, "Force", None, "Velocity")
         raise KeyError(f"friction source {name!r} is neither a connection nor a gap element")
 
     def add_sensors(self, system) -> None:

@@ -164,7 +164,7 @@ class Bearings(Component):
         length = float(geo.x_ref[-1])
         body = span.handles.bodies[-1]
         at_b = [bh for bh in self.handles if bh.bearing.end == 1 and bh.bearing.axes[2] is not None]
-        n_estimate = 0.5 * float(geo.masses.sum()) * 9.81 / max(len(at_b), 1)  # dead load, until updated
+        n_estimate = 0.5 * float(geo.masses.sum()) * span.gravity / max(len(at_b), 1)  # dead load, until updated
         for bh in at_b:
             br = bh.bearing
             spec = FrictionSpec(limit=self.mu * n_estimate, sticking_stiffness=1e10, sticking_damping=1e7)

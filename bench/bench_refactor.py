@@ -1,0 +1,44 @@
+"""Before/after wall time of the component refactor, measured in one run.
+
+Usage: python bench/bench_refactor.py PYTHON_BEFORE PYTHON_AFTER
+Each interpreter has one bridgetrain installed (e.g. the commit before the change in its own
+venv, and this tree). The cases (R1 linear, R1 with every nonlinear element, one HSLM-A1
+crossing of the default span) run alternately, before/after, each in a fresh process on one
+core; prints the wall times and the after/before ratios (goal: within 5 %).
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+CASES = {
+    "R1 linear": {"train": {"kind": "freight", "wagons": 10}, "motion": {"speed": "80 km/h"}},
+    "R1 nonlinear": {"train": {"kind": "freight", "wagons": 10}, "motion": {"speed": "80 km/h"},
+                     "nonlinear": {"friction": True, "clearances": True, "wheel_profile": "S1002"}},
+    "HSLM-A1 crossing": {"train": {"kind": "hslm", "name": "A1"}, "motion": {"speed": "300 km/h"}},
+}
+SCRIPT = """
+import json, sys, time, bridgetrain as bt
+case = bt.Case.from_dict(json.loads(sys.argv[1]))
+t0 = time.perf_counter(); r = bt.run(case); wall = time.perf_counter() - t0
+print(json.dumps({"wall": wall, "simulated": r.time_reached, "ok": r.ok}))
+"""
+
+
+def measure(python: str, case: dict) -> dict:
+    out = subprocess.run(["taskset", "-c", "0", python, "-c", SCRIPT, json.dumps(case)], capture_output=True,
+                         text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def main(before: str, after: str, repeats: int = 1) -> None:
+    for name, case in CASES.items():
+        b = min((measure(before, case) for _ in range(repeats)), key=lambda r: r["wall"])
+        a = min((measure(after, case) for _ in range(repeats)), key=lambda r: r["wall"])
+        print(f"{name}: before {b['wall']:.2f} s, after {a['wall']:.2f} s for {a['simulated']:.2f} s simulated "
+              f"(after/before {a['wall'] / b['wall']:.3f}; wall/simulated {a['wall'] / a['simulated']:.2f})", flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

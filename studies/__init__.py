@@ -1,28 +1,144 @@
-"""Studies: many runs of one case, stored in one HDF5 study file (toolbox/study_store.py).
+"""Studies: many runs of one case, stored in one HDF5 study file (toolbox/study_store.py), as a
+registry.
 
-Each study module defines ``plan(case, options) -> (parameters, [RunSpec])`` and
-``post(case, parameters, summary) -> {dataset path: Series}`` (study-level results written
-under /study/ when every run is done). Run one with ``bridgetrain study NAME [CONFIG] -o FILE``
-or ``bridgetrain.studies.run("resonance", case, "file.h5")``.
+A study is a ``Study``: its name, ``plan(case, options) -> (parameters, [RunSpec])``,
+``post(case, parameters, summary) -> {dataset path: Series}`` (study-level results under
+/study/, declared in the output catalogue), the options it takes (each one generates a
+``bridgetrain study`` flag; a flag the study does not take is refused), the per-run metric that
+picks the run the report shows in detail, its report figures, and the EN reference force its
+longitudinal bearing forces are compared with. The built-in studies register themselves here;
+a third party registers one with ``register_study(Study(...))`` or through the entry point
+group ``bridgetrain.studies`` (an object that is a Study, or a callable returning one), without
+editing this package. Run one with ``bridgetrain study NAME [CONFIG] -o FILE`` or
+``bridgetrain.studies.run("resonance", case, "file.h5")``.
 """
 from __future__ import annotations
 
-import importlib
+from dataclasses import dataclass
+from typing import Callable
 
-NAMES = ("resonance", "braking", "accelerating")
+ENTRY_POINT_GROUP = "bridgetrain.studies"
 
 
-def module(name: str):
+@dataclass(frozen=True)
+class StudyOption:
+    """One option of a study: its key in ``options`` and flag ``--key`` (dashes for
+    underscores), how the flag's text is read ("speeds": START:STOP:STEP in km/h -> m/s;
+    "floats": comma-separated numbers in the unit; "names": comma-separated words), the unit
+    and a help line."""
+
+    name: str
+    kind: str
+    help: str
+    unit: str = ""
+
+    @property
+    def flag(self) -> str:
+        return "--" + self.name.replace("_", "-")
+
+    def parse(self, text: str):
+        """The option value of a flag's text (ConfigError naming the flag)."""
+        from bridgetrain.errors import ConfigError
+        from bridgetrain.units import finite_floats
+
+        if self.kind == "speeds":
+            from bridgetrain.sweep import parse_speeds_kmh
+            return [float(v) for v in parse_speeds_kmh(text)]
+        if self.kind == "floats":
+            return finite_floats(text, self.flag)
+        if self.kind == "float":
+            values = finite_floats(text, self.flag)
+            if len(values) != 1:
+                raise ConfigError(self.flag, text, "one finite number")
+            return values[0]
+        if self.kind == "names":
+            names = [v.strip() for v in text.split(",") if v.strip()]
+            if not names:
+                raise ConfigError(self.flag, text, "comma-separated names")
+            return names
+        raise ValueError(f"unknown option kind {self.kind!r}")
+
+
+@dataclass(frozen=True)
+class Study:
+    """A registered study (see the module docstring)."""
+
+    name: str
+    description: str
+    plan: Callable
+    post: Callable | None = None
+    options: tuple = ()
+    governing_metric: str = "max_acceleration_en1990"
+    figures: tuple = ("daf_vs_speed", "acceleration_vs_speed", "wheel_unloading_vs_speed")
+    reference_force: tuple | None = None   # (dataset under /study/ [N], legend label)
+
+    def option(self, name: str) -> StudyOption | None:
+        return next((o for o in self.options if o.name == name), None)
+
+
+STUDIES: dict[str, Study] = {}
+_entry_points_loaded = False
+
+
+def register_study(study: Study) -> Study:
+    """Add ``study`` to the registry (replacing one of the same name)."""
+    if not isinstance(study, Study):
+        raise TypeError(f"register_study takes a Study, not {type(study).__name__}")
+    STUDIES[study.name] = study
+    return study
+
+
+def _load_entry_points() -> None:
+    global _entry_points_loaded
+    if _entry_points_loaded:
+        return
+    _entry_points_loaded = True
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        obj = ep.load()
+        register_study(obj if isinstance(obj, Study) else obj())
+
+
+def names() -> list[str]:
+    """Names of every registered study (entry points included)."""
+    _load_entry_points()
+    return sorted(STUDIES)
+
+
+def get(name: str) -> Study:
+    """The registered study ``name`` (ConfigError with the closest name if unknown)."""
     from bridgetrain.errors import ConfigError, closest
-    if name not in NAMES:
-        raise ConfigError("study", name, "one of " + ", ".join(NAMES), closest(name, NAMES))
-    return importlib.import_module(f"bridgetrain.studies.{name}")
+
+    _load_entry_points()
+    if name not in STUDIES:
+        raise ConfigError("study", name, "one of " + ", ".join(names()), closest(name, STUDIES))
+    return STUDIES[name]
+
+
+def find(name: str) -> Study | None:
+    """The registered study ``name``, or None (e.g. a file written by a study not installed here)."""
+    _load_entry_points()
+    return STUDIES.get(name)
 
 
 def run(name: str, case, path, options: dict | None = None, workers=None, scheduler=None, progress=True):
     """Plan, run (resuming) and post-process study ``name`` of ``case`` into ``path``."""
     from bridgetrain.runner import run_study
-    mod = module(name)
-    parameters, specs = mod.plan(case, dict(options or {}))
+
+    from bridgetrain.errors import ConfigError
+
+    study = get(name)
+    options = {k: v for k, v in dict(options or {}).items() if v is not None}
+    for key in options:
+        if study.option(key) is None:
+            taken = ", ".join(o.name for o in study.options) or "none"
+            raise ConfigError(f"option {key}", options[key], f"an option of study {name!r} (it takes: {taken})")
+    parameters, specs = study.plan(case, options)
+    post = None if study.post is None else (lambda summary: study.post(case, parameters, summary))
     return run_study(name, parameters, case, specs, path, workers=workers, scheduler=scheduler,
-                     progress=progress, post=lambda summary: mod.post(case, parameters, summary))
+                     progress=progress, post=post)
+
+
+# the built-in studies register themselves on import
+from bridgetrain.studies import accelerating, braking, resonance, sweep  # noqa: E402, F401

@@ -12,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from bridgetrain import en1991
-from bridgetrain.result import Series
-from bridgetrain.studies import braking
+from bridgetrain.catalogue import declare, series
+from bridgetrain.studies import Study, StudyOption, braking, register_study
+from bridgetrain.studies.resonance import VARIANTS_OPTION
 
 
 def plan(case, options: dict):
@@ -21,5 +22,15 @@ def plan(case, options: dict):
 
 
 def post(case, parameters: dict, summary: dict) -> dict:
-    return {"en1991/traction_force": Series(np.array(en1991.traction_force(case.span.length)), "N",
-                                            "EN 1991-2 6.5.3: 33 kN/m x span length (<= 1000 kN)", time_axis=False)}
+    return {"en1991/traction_force": series("study/en1991/traction_force",
+                                            np.array(en1991.traction_force(case.span.length)))}
+
+
+declare("accelerating study", "study/en1991/traction_force", "N", (),
+        "EN 1991-2 6.5.3: 33 kN/m x span length (<= 1000 kN)")
+STUDY = register_study(Study(
+    "accelerating", "the train pulled by each tractive force", plan, post,
+    options=(StudyOption("forces", "floats", "tractive forces, comma-separated", "N"), VARIANTS_OPTION,
+             StudyOption("start_position", "float", "x of the first axle at the start (default -20 m)", "m")),
+    governing_metric="max_bearing_longitudinal", figures=("bearing_longitudinal_by_run",),
+    reference_force=("en1991/traction_force", "EN 1991-2 traction force 33 kN/m·L")))

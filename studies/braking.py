@@ -14,9 +14,10 @@ from __future__ import annotations
 import numpy as np
 
 from bridgetrain import en1991
-from bridgetrain.result import Series
+from bridgetrain.catalogue import declare, series
 from bridgetrain.runner import RunSpec
-from bridgetrain.studies.resonance import VARIANTS, variants_of
+from bridgetrain.studies import Study, StudyOption, register_study
+from bridgetrain.studies.resonance import VARIANTS, VARIANTS_OPTION, variants_of
 
 FORCE_DRIVEN = {"motion.driving": "forces", "motion.acceleration": 0.0}
 
@@ -45,10 +46,17 @@ def plan(case, options: dict, traction: bool = False):
 
 def post(case, parameters: dict, summary: dict) -> dict:
     en = en1991.braking_force(case.span.length)
-    return {
-        "en1991/braking_force": Series(np.array(en), "N", "EN 1991-2 6.5.3: 20 kN/m x span length (<= 6000 kN)",
-                                       time_axis=False),
-        "bearing_longitudinal_ratio": Series(np.asarray(summary["max_bearing_longitudinal"]) / en, "-",
-                                             "peak |sum of longitudinal bearing forces| / EN braking force, per run "
-                                             "(summary order)", time_axis=False),
-    }
+    return {"en1991/braking_force": series("study/en1991/braking_force", np.array(en)),
+            "bearing_longitudinal_ratio": series("study/bearing_longitudinal_ratio",
+                                                 np.asarray(summary["max_bearing_longitudinal"]) / en)}
+
+
+declare("braking study", "study/en1991/braking_force", "N", (), "EN 1991-2 6.5.3: 20 kN/m x span length (<= 6000 kN)")
+declare("braking study", "study/bearing_longitudinal_ratio", "-", ("run",),
+        "peak |sum of longitudinal bearing forces| / EN braking force, per run (summary order)")
+STUDY = register_study(Study(
+    "braking", "brakes applied with the first axle at each position", plan, post,
+    options=(StudyOption("positions", "floats", "brake application positions of the first axle, comma-separated",
+                         "m"), VARIANTS_OPTION),
+    governing_metric="max_bearing_longitudinal", figures=("bearing_longitudinal_by_run",),
+    reference_force=("en1991/braking_force", "EN 1991-2 braking force 20 kN/m·L")))

@@ -16,8 +16,9 @@ from __future__ import annotations
 import numpy as np
 
 from bridgetrain import en1991
-from bridgetrain.result import Series
+from bridgetrain.catalogue import declare, series
 from bridgetrain.runner import RunSpec
+from bridgetrain.studies import Study, StudyOption, register_study
 
 VARIANTS = {
     "linear": {"nonlinear.friction": False, "nonlinear.clearances": False, "nonlinear.wheel_profile": "cone-1:20"},
@@ -71,13 +72,12 @@ def post(case, parameters: dict, summary: dict) -> dict:
     length, n0 = case.span.length, parameters["n0"]
     speeds = np.asarray(parameters["speeds"])
     out = {
-        "resonance/predicted_speeds": Series(np.asarray(parameters["predicted_resonance_speeds"]), "m s-1",
-                                             "v_i = n0 D / i within the speed range", time_axis=False),
-        "en1991/phi2": Series(np.array(en1991.phi2(length)), "-", "EN 1991-2 Phi2 (careful maintenance)", time_axis=False),
-        "en1991/phi3": Series(np.array(en1991.phi3(length)), "-", "EN 1991-2 Phi3 (standard maintenance)", time_axis=False),
-        "en1991/speeds": Series(speeds, "m s-1", "speeds of the study", time_axis=False),
-        "en1991/annex_c_factor": Series(en1991.annex_c_factor(speeds, length, n0), "-",
-                                        "EN 1991-2 Annex C real-train factor 1 + phi' + phi''/2", time_axis=False),
+        "resonance/predicted_speeds": series("study/resonance/predicted_speeds",
+                                             np.asarray(parameters["predicted_resonance_speeds"])),
+        "en1991/phi2": series("study/en1991/phi2", np.array(en1991.phi2(length))),
+        "en1991/phi3": series("study/en1991/phi3", np.array(en1991.phi3(length))),
+        "en1991/speeds": series("study/en1991/speeds", speeds),
+        "en1991/annex_c_factor": series("study/en1991/annex_c_factor", en1991.annex_c_factor(speeds, length, n0)),
     }
     labels = np.asarray(summary["label"])
     for variant in parameters["variants"]:
@@ -86,9 +86,8 @@ def post(case, parameters: dict, summary: dict) -> dict:
         order = np.argsort(v)
         v, acc = v[order], acc[order]
         peaks = [v[k] for k in range(1, v.size - 1) if acc[k] >= acc[k - 1] and acc[k] >= acc[k + 1]]
-        out[f"resonance/{variant}/found_speeds"] = Series(np.asarray(peaks, dtype=float), "m s-1",
-                                                          "speeds of the local maxima of the EN 1990 deck acceleration",
-                                                          time_axis=False)
+        out[f"resonance/{variant}/found_speeds"] = series(f"study/resonance/{variant}/found_speeds",
+                                                          np.asarray(peaks, dtype=float))
     if {"linear", "nonlinear"} <= set(parameters["variants"]):
         out.update(_nonlinear_vs_linear(summary))
     return out
@@ -106,11 +105,33 @@ def _nonlinear_vs_linear(summary: dict) -> dict:
     lin = {round(float(v), 6): k for k, v in enumerate(speed) if ok[k] and labels[k] == "linear"}
     non = {round(float(v), 6): k for k, v in enumerate(speed) if ok[k] and labels[k] == "nonlinear"}
     common = sorted(set(lin) & set(non))
-    out = {"comparison/speeds": Series(np.asarray(common), "m s-1", "speeds run in both variants", time_axis=False)}
+    out = {"comparison/speeds": series("study/comparison/speeds", np.asarray(common))}
     for key in COMPARED:
         a = np.array([summary[key][lin[v]] for v in common])
         b = np.array([summary[key][non[v]] for v in common])
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.where(a != 0, b / a, np.nan)
-        out[f"comparison/{key}_ratio"] = Series(ratio, "-", f"{key}: nonlinear / linear at each speed", time_axis=False)
+        out[f"comparison/{key}_ratio"] = series(f"study/comparison/{key}_ratio", ratio,
+                                                description=f"{key}: nonlinear / linear at each speed")
     return out
+
+
+declare("resonance study", "study/resonance/predicted_speeds", "m s-1", ("resonance",),
+        "v_i = n0 D / i within the speed range")
+declare("resonance study", "study/resonance/{variant}/found_speeds", "m s-1", ("peak",),
+        "speeds of the local maxima of the EN 1990 deck acceleration")
+declare("resonance study", "study/en1991/phi2", "-", (), "EN 1991-2 Phi2 (careful maintenance)")
+declare("resonance study", "study/en1991/phi3", "-", (), "EN 1991-2 Phi3 (standard maintenance)")
+declare("resonance study", "study/en1991/speeds", "m s-1", ("speed",), "speeds of the study")
+declare("resonance study", "study/en1991/annex_c_factor", "-", ("speed",),
+        "EN 1991-2 Annex C real-train factor 1 + phi' + phi''/2")
+declare("resonance study", "study/comparison/speeds", "m s-1", ("speed",), "speeds run in both variants")
+declare("resonance study", "study/comparison/{metric}_ratio", "-", ("speed",), "a metric: nonlinear / linear at each speed")
+
+VARIANTS_OPTION = StudyOption("variants", "names", "comma-separated variants: linear,nonlinear")
+STUDY = register_study(Study(
+    "resonance", "speed sweep over the resonance zone, linear vs nonlinear", plan, post,
+    options=(StudyOption("speeds", "speeds", "speeds in km/h START:STOP:STEP (default 40..120 km/h every 5 "
+                         "plus the resonance speeds n0 D / i)", "km/h"), VARIANTS_OPTION,
+             StudyOption("v_min", "float", "lower end of the default speed range (default 40 km/h)", "m s-1"),
+             StudyOption("v_max", "float", "upper end of the default speed range (default 120 km/h)", "m s-1"))))

@@ -40,14 +40,18 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument("--speeds", required=True, metavar="START:STOP:STEP", help="speeds in km/h, STOP included")
     sp.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     sp.add_argument("--scheduler", default=None, metavar="ADDRESS", help="dask.distributed scheduler (optional extra)")
-    sp = sub.add_parser("study", help="run a study (resonance, braking, accelerating) into one resumable HDF5 file")
-    sp.add_argument("name", help="resonance | braking | accelerating")
+    from bridgetrain import studies
+    sp = sub.add_parser("study", help="run a study (" + ", ".join(studies.names()) + ") into one resumable HDF5 file")
+    sp.add_argument("name", help=" | ".join(studies.names()))
     common(sp)
-    sp.add_argument("--speeds", default=None, metavar="START:STOP:STEP", help="resonance: speeds in km/h (default: "
-                    "40..120 km/h every 5 plus the resonance speeds n0 D / i)")
-    sp.add_argument("--variants", default=None, help="comma-separated: linear,nonlinear")
-    sp.add_argument("--positions", default=None, help="braking: brake application positions of the first axle [m], comma-separated")
-    sp.add_argument("--forces", default=None, help="accelerating: tractive forces [N], comma-separated")
+    flags = {}
+    for name in studies.names():   # every study's options generate the flags (registry)
+        for option in studies.get(name).options:
+            flags.setdefault(option.flag, (option, []))[1].append(name)
+    for flag, (option, takers) in sorted(flags.items()):
+        unit = f" [{option.unit}]" if option.unit else ""
+        sp.add_argument(flag, dest=f"opt_{option.name}", default=None, metavar=option.kind.upper(),
+                        help=f"{option.help}{unit} ({', '.join(takers)})")
     sp.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores; 1 = in this process)")
     sp.add_argument("--scheduler", default=None, metavar="ADDRESS", help="dask.distributed scheduler (optional extra)")
     sp = sub.add_parser("report", help="design-report PDF (and PNGs) of a results or study file")
@@ -137,26 +141,22 @@ def _cmd_run(args) -> int:
     return 1
 
 
-def _floats(text, name):
-    if text is None:
-        return None
-    try:
-        return [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise ConfigError(name, text, "comma-separated numbers") from None
-
-
 def _cmd_study(args) -> int:
     from bridgetrain import studies
-    from bridgetrain.sweep import parse_speeds_kmh
 
-    studies.module(args.name)  # unknown names: exit 2 before anything
+    study = studies.get(args.name)  # unknown names: exit 2 before anything
+    options = {}
+    for key, text in vars(args).items():
+        if not key.startswith("opt_") or text is None:
+            continue
+        option = study.option(key[4:])
+        if option is None:
+            flag = "--" + key[4:].replace("_", "-")
+            taken = ", ".join(o.flag for o in study.options) or "none"
+            raise ConfigError(flag, text, f"an option of study {args.name!r} (it takes: {taken})")
+        options[option.name] = option.parse(text)
     case = _case(args)
     out = _output(args, f"bridgetrain-{args.name}")
-    options = {"speeds": list(parse_speeds_kmh(args.speeds)) if args.speeds else None,
-               "positions": _floats(args.positions, "--positions"), "forces": _floats(args.forces, "--forces")}
-    if args.variants:
-        options["variants"] = [v.strip() for v in args.variants.split(",")]
     results = studies.run(args.name, case, out, options, workers=args.workers, scheduler=args.scheduler,
                           progress=not args.quiet)
     failed = [r for r in results.values() if not r.ok]

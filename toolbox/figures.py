@@ -239,21 +239,24 @@ def coupler_force_map(run, ax=None):
 
 
 @_styled
-def bearing_longitudinal(run, ax=None, en_force: float | None = None):
-    """Sum of the longitudinal bearing forces [kN] against the EN 1991-2 braking force (±)."""
+def bearing_longitudinal(run, ax=None, en_force: float | None = None,
+                         en_label: str = "EN 1991-2 braking force 20 kN/m·L"):
+    """Sum of the longitudinal bearing forces [kN] against an EN 1991-2 reference force (±)
+    ``en_force`` [N] named ``en_label`` (braking 20 kN/m·L or traction 33 kN/m·L)."""
     support_reactions(run, ax=ax, component="longitudinal")
     if en_force:
         for sign in (1, -1):
             ax.axhline(sign * en_force / 1e3, color="black", linestyle="--", linewidth=1.0,
-                       label="EN 1991-2 braking force 20 kN/m·L" if sign > 0 else None)
-        ax.set_title("Longitudinal bearing force vs EN 1991-2 braking force")
+                       label=en_label if sign > 0 else None)
+        ax.set_title(f"Longitudinal bearing force vs {en_label.split(' force')[0]} force")
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2)
 
 
 @_styled
-def bearing_longitudinal_by_run(study, ax=None, en_force: float | None = None):
+def bearing_longitudinal_by_run(study, ax=None, en_force: float | None = None,
+                                en_label: str = "EN 1991-2 braking force 20 kN/m·L"):
     """Peak |sum of longitudinal bearing forces| [kN] of every run (a braking or accelerating
-    study), against the EN 1991-2 braking force."""
+    study), against an EN 1991-2 reference force ``en_force`` [N] named ``en_label``."""
     s = study["summary"]
     names = [v.decode() for v in s["run"][()]]
     values = s["max_bearing_longitudinal"][()] / 1e3
@@ -262,7 +265,7 @@ def bearing_longitudinal_by_run(study, ax=None, en_force: float | None = None):
     ax.set_yticks(y, names)
     ax.invert_yaxis()
     if en_force:
-        ax.axvline(en_force / 1e3, color="black", linestyle="--", label="EN 1991-2 braking force 20 kN/m·L")
+        ax.axvline(en_force / 1e3, color="black", linestyle="--", label=en_label)
     ax.set(xlabel="longitudinal bearing force [kN]", title="Longitudinal bearing forces per run")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2)
 

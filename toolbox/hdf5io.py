@@ -26,10 +26,14 @@ from bridgetrain.errors import ConfigError
 
 FORMAT = "bridgetrain-results"
 FORMAT_VERSION = 1
-SUMMARY_UNITS = {"speed": "m s-1", "max_deflection": "m", "max_acceleration": "m s-2",
-                 "max_acceleration_en1990": "m s-2", "max_wheel_unloading": "-", "max_Y_over_Q": "-",
-                 "static_deflection": "m", "daf": "-", "max_coupler_force": "N",
-                 "max_bearing_longitudinal": "N", "max_bearing_vertical": "N"}
+
+
+def summary_units() -> dict:
+    """{column: unit} of /summary/: the run speed, then every metric of the output catalogue."""
+    from bridgetrain.catalogue import METRICS, load_all
+
+    load_all()
+    return {"speed": "m s-1", **{name: m.unit for name, m in METRICS.items()}}
 _STR = h5py.string_dtype()
 
 
@@ -89,16 +93,20 @@ class ResultsWriter:
         g.create_dataset("config", data=result.config_toml, dtype=_STR)
         time = None
         if "time" in result.datasets:
-            time = _write(g, "time", result.datasets["time"])
+            time = write_series(g, "time", result.datasets["time"])
             time.make_scale("time")
         for path, series in result.datasets.items():
             if path == "time":
                 continue
-            ds = _write(g, path, series)
+            ds = write_series(g, path, series)
             if series.time_axis and time is not None:
                 ds.dims[0].attach_scale(time)
+        units = summary_units()
+        unknown = set(result.summary) - set(units)
+        if unknown:
+            raise KeyError(f"metrics {sorted(unknown)} are not in the output catalogue (toolbox/catalogue.py)")
         self.rows.append({"run": result.name, "status": result.status, "speed": result.speed,
-                          **{k: result.summary.get(k, np.nan) for k in SUMMARY_UNITS if k != "speed"}})
+                          **{k: result.summary.get(k, np.nan) for k in units if k != "speed"}})
         self.file.flush()
 
     def finish(self, complete: bool = True, order: list[str] | None = None) -> Path:
@@ -123,24 +131,32 @@ class ResultsWriter:
 
 
 def write_summary(file, rows: list, labels: dict | None = None) -> None:
-    """/summary/: run, status (and label, with ``labels`` {run: label}) and every metric of
-    SUMMARY_UNITS (NaN where a row lacks it), one entry per row in row order."""
+    """/summary/: run, status (and label, with ``labels`` {run: label}), the speed and every
+    metric of the output catalogue (NaN where a row lacks it), one entry per row in row order."""
     s = file.create_group("summary")
     columns = {"run": [r["run"] for r in rows], "status": [r["status"] for r in rows]}
     if labels is not None:
         columns["label"] = [labels.get(r["run"], "") for r in rows]
     for key, values in columns.items():
         s.create_dataset(key, data=values, dtype=_STR).attrs["units"] = ""
-    for key, unit in SUMMARY_UNITS.items():
+    for key, unit in summary_units().items():
         ds = s.create_dataset(key, data=np.array([float(r.get(key, np.nan)) for r in rows], dtype=float))
         ds.attrs["units"] = unit
 
 
-def _write(group, path: str, series):
+def write_series(group, path: str, series, catalogue_path: str | None = None):
+    """Write one Series; it must be declared in the output catalogue with the same unit."""
+    from bridgetrain.catalogue import lookup
+
+    out = lookup(catalogue_path or path)
+    if series.units != out.unit:
+        raise ValueError(f"dataset {path!r} in {series.units!r}, the catalogue says {out.unit!r}")
     data = np.asarray(series.data)
     big = data.size >= 4096  # gzip (always available in h5py) for time series; small ones plain
     ds = group.create_dataset(path, data=data, **({"compression": "gzip", "compression_opts": 4, "shuffle": True} if big else {}))
     ds.attrs["units"] = series.units
+    if out.dims:
+        ds.attrs["dims"] = list(out.dims)
     if series.description:
         ds.attrs["description"] = series.description
     for k, v in series.attrs.items():

@@ -7,10 +7,12 @@ Pages (matplotlib PdfPages, metadata Title/Author/Subject/CreationDate set):
    (3.5 m/s² ballasted / 5 m/s² direct fastening), DAF against Phi2 (EN 1991-2 6.4.5.2), largest
    wheel unloading ΔQ/Q (EN 14363's 0.6 shown as the reference), with pass/fail; per run for up
    to 24 runs, else the governing ones;
-3. sweep plots (two or more runs): DAF, deck acceleration, ΔQ/Q and Y/Q vs speed; for braking
-   and accelerating studies the longitudinal bearing force of every run against EN 1991-2's;
-4. the governing run (largest deck acceleration; for braking/accelerating studies the largest
-   longitudinal bearing force): time histories, envelopes, and for
+3. the study's figures, as its registry entry lists them (bridgetrain.studies): sweep plots
+   (two or more runs: DAF, deck acceleration, ΔQ/Q vs speed), or for braking and accelerating
+   studies the longitudinal bearing force of every run against the study's EN 1991-2 force
+   (braking 20 kN/m·L, traction 33 kN/m·L);
+4. the governing run (largest value of the study's governing metric, default the deck
+   acceleration): time histories, envelopes, and for
    multibody/force-driven trains wheel, coupler, speed and braking figures;
 5. the span's mode shapes (recomputed from the stored configuration).
 Any results file of format_version <= the current one is read; missing datasets (older
@@ -23,6 +25,7 @@ import datetime as _dt
 import hashlib
 import json
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -126,44 +129,82 @@ def _title_page(f, case, path):
     return fig, config_hash
 
 
-LONGITUDINAL_STUDIES = ("braking", "accelerating")
+def _study(f):
+    """The registered study that wrote the file (bridgetrain.studies), or None (a results file,
+    or a study not installed here: then the defaults of a speed sweep)."""
+    from bridgetrain import studies
+    name = _text(f.attrs.get("study", ""))
+    return studies.find(name) if name else None
 
 
-def _governing(f):
-    """The run shown in detail: the largest deck acceleration, or for braking/accelerating
-    studies the largest longitudinal bearing force."""
+def _governing(f, study):
+    """The run shown in detail: the largest value of the study's governing metric (default:
+    the EN 1990 deck acceleration)."""
     s = f["summary"]
     ok = [k for k in range(s["run"].shape[0]) if _text(s["status"][k]) == "ok"]
     if not ok:
         return None
-    key = "max_acceleration_en1990"
-    if _text(f.attrs.get("study", "")) in LONGITUDINAL_STUDIES and "max_bearing_longitudinal" in s:
-        key = "max_bearing_longitudinal"
+    key = study.governing_metric if study is not None and study.governing_metric in s else "max_acceleration_en1990"
     k = max(ok, key=lambda i: float(s[key][i]))
     return _text(s["run"][k])
 
 
+def _reference_force(f, study):
+    """(EN reference force [N], legend label) of the study's longitudinal bearing forces, or (None, "")."""
+    if study is None or study.reference_force is None:
+        return None, ""
+    path, label = study.reference_force
+    return (float(f["study"][path][()]), label) if "study" in f and path in f["study"] else (None, label)
+
+
+@dataclass(frozen=True)
+class FigureInput:
+    """What a study-level figure reads: the open file, its summary group, the number of runs,
+    the deck type of the EN 1990 limit, and the study's EN reference force (value [N], label)."""
+
+    file: object
+    summary: object
+    runs: int
+    deck: str
+    reference: tuple
+
+
+# study-level figures by name (a study lists the ones it shows): (needs(FigureInput), draw(FigureInput))
+STUDY_FIGURES = {
+    "daf_vs_speed": (lambda c: c.runs >= 2 and "daf" in c.summary, lambda c: fg.daf_vs_speed(c.file)),
+    "acceleration_vs_speed": (lambda c: c.runs >= 2, lambda c: fg.acceleration_vs_speed(c.file, deck=c.deck)),
+    "wheel_unloading_vs_speed": (lambda c: c.runs >= 2 and "max_wheel_unloading" in c.summary,
+                                 lambda c: fg.wheel_unloading_vs_speed(c.file)),
+    "bearing_longitudinal_by_run": (lambda c: "max_bearing_longitudinal" in c.summary,
+                                    lambda c: fg.bearing_longitudinal_by_run(c.file, en_force=c.reference[0],
+                                                                             en_label=c.reference[1])),
+}
+DEFAULT_FIGURES = ("daf_vs_speed", "acceleration_vs_speed", "wheel_unloading_vs_speed")
+
+
 def _figures(f, case, deck: str):
-    """[(name, callable -> (fig, ax))] of the figures this file supports."""
-    from bridgetrain import en1991
+    """[(name, callable -> (fig, ax))] of the figures this file supports: the study's figures
+    (from the study registry; a figure whose data is missing is left out), then the governing
+    run's, then the span's mode shapes."""
     out = []
     s = f["summary"]
-    longitudinal = _text(f.attrs.get("study", "")) in LONGITUDINAL_STUDIES
-    if longitudinal and "max_bearing_longitudinal" in s:
-        out.append(("bearing_longitudinal_by_run", lambda: fg.bearing_longitudinal_by_run(
-            f, en_force=en1991.braking_force(case.span.length))))
-    elif s["run"].shape[0] >= 2:
-        out += [("daf_vs_speed", lambda: fg.daf_vs_speed(f)) if "daf" in s else None,
-                ("acceleration_vs_speed", lambda: fg.acceleration_vs_speed(f, deck=deck)),
-                ("wheel_unloading_vs_speed", lambda: fg.wheel_unloading_vs_speed(f)) if "max_wheel_unloading" in s else None]
-    name = _governing(f)
+    study = _study(f)
+    ref = _reference_force(f, study)
+    given = FigureInput(f, s, s["run"].shape[0], deck, ref)
+    for name in (study.figures if study is not None else DEFAULT_FIGURES):
+        needs, draw = STUDY_FIGURES[name]
+        if needs(given):
+            out.append((name, lambda draw=draw: draw(given)))
+    name = _governing(f, study)
     if name is not None:
         run = f["runs"][name]
+        if ref[0] is None and "train/brakes/force" in run:
+            from bridgetrain import en1991
+            ref = (en1991.braking_force(case.span.length), "EN 1991-2 braking force 20 kN/m·L")
         out += [("midspan_deflection", lambda: fg.midspan_deflection(run)),
                 ("midspan_acceleration", lambda: fg.midspan_acceleration(run)),
                 ("support_reactions_vertical", lambda: fg.support_reactions(run)),
-                ("bearing_longitudinal", lambda: fg.bearing_longitudinal(
-                    run, en_force=en1991.braking_force(case.span.length) if "train/brakes/force" in run else None)),
+                ("bearing_longitudinal", lambda: fg.bearing_longitudinal(run, en_force=ref[0], en_label=ref[1])),
                 ("deflection_envelope", lambda: fg.deflection_envelope(run)),
                 ("acceleration_envelope", lambda: fg.acceleration_envelope(run))]
         if "train/wheels/normal_force" in run:
@@ -175,7 +216,7 @@ def _figures(f, case, deck: str):
                 out.append(("coupler_force_map", lambda: fg.coupler_force_map(run)))
         out.append(("train_speed", lambda: fg.train_speed(run)))
     out.append(("mode_shapes", lambda: _modes(case)))
-    return [(n, fn) for n, fn in (item for item in out if item is not None)]
+    return out
 
 
 def _modes(case):

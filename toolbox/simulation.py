@@ -18,8 +18,11 @@ from bridgetrain.case import Case
 from bridgetrain.components import components_for
 from bridgetrain.components.base import Component, Context, Step
 from bridgetrain.errors import SolverError
-from bridgetrain.result import Result, Series
+from bridgetrain.catalogue import declare, series
+from bridgetrain.result import Result
 from bridgetrain.system import System
+
+declare("Simulation", "time", "s", ("time",), "output times (the dimension scale of every time series)")
 
 SLOW_UPDATE = 2.0e-3  # s, interval of the lagged nonlinear updates (profile law, friction limits)
 
@@ -89,7 +92,7 @@ class Simulation:
         span = self.ctx["span"]
         t, _ = system.history(span.s_mid["Position"])
         ds = result.datasets
-        ds["time"] = Series(t, "s", "output times", time_axis=False)
+        ds["time"] = series("time", t)
         for component in self.components:
             ds.update(component.outputs(system, t, ds))
         summary = {}

@@ -29,7 +29,7 @@ import h5py
 import numpy as np
 
 from bridgetrain.errors import ConfigError
-from bridgetrain.hdf5io import FORMAT, SUMMARY_UNITS, write_header, write_results, write_summary
+from bridgetrain.hdf5io import FORMAT, write_series, summary_units, write_header, write_results, write_summary
 
 _STR = h5py.string_dtype()
 
@@ -76,7 +76,7 @@ class StudyStore:
         self.runs_dir.mkdir(exist_ok=True)
         write_results(self.runs_dir / f"{result.name}.h5", [result], result.config_toml,
                       {"study": self.study, "label": self.labels.get(result.name, "")})
-        self._write(copy=False)
+        self._write_file(copy=False)
 
     def finish(self, post=None) -> Path:
         """All runs done (or the study stopped): one self-contained file if every run is there,
@@ -87,10 +87,10 @@ class StudyStore:
             return self.path
         if done >= set(self.order):
             extras = post(self.summary()) if post is not None else {}
-            self._write(copy=True, extras=extras)
+            self._write_file(copy=True, extras=extras)
             shutil.rmtree(self.runs_dir, ignore_errors=True)
         else:
-            self._write(copy=False)
+            self._write_file(copy=False)
         return self.path
 
     def _run_files(self) -> list:
@@ -102,7 +102,7 @@ class StudyStore:
         rows = self._rows(self._run_files())
         out = {"run": [r["run"] for r in rows], "label": [self.labels.get(r["run"], "") for r in rows],
                "status": [r["status"] for r in rows]}
-        for key in SUMMARY_UNITS:
+        for key in summary_units():
             out[key] = np.array([float(r.get(key, np.nan)) for r in rows])
         return out
 
@@ -115,7 +115,7 @@ class StudyStore:
                 rows.append({k: (s[k][0].decode() if isinstance(s[k][0], bytes) else s[k][0]) for k in s})
         return rows
 
-    def _write(self, copy: bool, extras: dict | None = None) -> None:
+    def _write_file(self, copy: bool, extras: dict | None = None) -> None:
         partial = self.path.with_name(self.path.name + ".partial")
         runs = self._run_files()
         with h5py.File(partial, "w") as f:
@@ -134,8 +134,5 @@ class StudyStore:
                     g[name] = h5py.ExternalLink(os.path.relpath(path, self.path.parent), f"/runs/{name}")
             write_summary(f, self._rows(runs), self.labels)
             for key, series in (extras or {}).items():
-                ds = f.create_dataset(f"study/{key}", data=np.asarray(series.data))
-                ds.attrs["units"] = series.units
-                if series.description:
-                    ds.attrs["description"] = series.description
+                write_series(f, f"study/{key}", series)
         os.replace(partial, self.path)

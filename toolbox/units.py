@@ -28,3 +28,18 @@ def parse_speed(value) -> float:
 def kmh(speed_m_s: float) -> float:
     """Speed in km/h from m/s."""
     return speed_m_s * 3.6
+
+
+def finite_floats(text: str, name: str) -> list[float]:
+    """Comma-separated finite numbers (ConfigError naming ``name`` otherwise)."""
+    import math
+
+    from bridgetrain.errors import ConfigError
+
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ConfigError(name, text, "comma-separated numbers") from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise ConfigError(name, text, "comma-separated finite numbers")
+    return values

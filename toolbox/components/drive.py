@@ -21,7 +21,17 @@ import numpy as np
 
 from bridgetrain.components.base import Component, Context
 from bridgetrain.models.longitudinal import brakes_from_config, traction_from_config
-from bridgetrain.result import Series
+from bridgetrain.catalogue import declare, series
+
+declare("LongitudinalDrive", "train/acceleration", "m s-2", ("time",),
+        "train acceleration: mean x-acceleration of the wheelsets (negative = braking)")
+declare("LongitudinalDrive", "train/axles/speed", "m s-1", ("time", "axle"), "x-velocity of each wheelset; attr names")
+declare("LongitudinalDrive", "train/brakes/force", "N", ("time", "axle"),
+        "brake force of each axle (against the motion; on the wheelset at rail level, reversed on the rail)")
+declare("LongitudinalDrive", "train/brakes/adhesion_use", "-", ("time", "axle"),
+        "brake force / (wheel-rail friction x axle load): > 1 means the wheel would slide")
+declare("LongitudinalDrive", "train/traction/force", "N", ("time",), "tractive force at the head of the train")
+declare("LongitudinalDrive", "train/brakes/application_time", "s", (), "time the brake was applied (inf: never)")
 
 
 class LongitudinalDrive(Component):
@@ -105,26 +115,23 @@ class LongitudinalDrive(Component):
         v = np.column_stack([veh.hist(system, self.s_velocity[j])[:, 0] for j in range(self.ws.size)])
         a = np.column_stack([veh.hist(system, veh.s_body["Acceleration"][k])[:, 0] for k in self.ws])
         names = {"names": list(veh.spec.wheelsets)}
-        ds["train/position"] = Series(self.start_position + travel, "m",
-                                      "x of the first axle from the span start (force-driven)")
-        ds["train/speed"] = Series(v.mean(axis=1), "m s-1", "train speed: mean x-velocity of the wheelsets")
-        ds["train/acceleration"] = Series(a.mean(axis=1), "m s-2", "train acceleration: mean x-acceleration "
-                                          "of the wheelsets (negative = braking)")
-        ds["train/axles/speed"] = Series(v, "m s-1", "x-velocity of each wheelset", names)
+        ds["train/position"] = series("train/position", self.start_position + travel,
+                                      description="x of the first axle from the span start (force-driven)")
+        ds["train/speed"] = series("train/speed", v.mean(axis=1),
+                                   description="train speed: mean x-velocity of the wheelsets")
+        ds["train/acceleration"] = series("train/acceleration", a.mean(axis=1))
+        ds["train/axles/speed"] = series("train/axles/speed", v, names)
         brake, pull = self.at(t)
-        ds["train/brakes/force"] = Series(brake, "N", "brake force of each axle (against the motion; "
-                                          "on the wheelset at rail level, reversed on the rail)", names)
+        ds["train/brakes/force"] = series("train/brakes/force", brake, names)
         if "train/wheels/normal_force" in earlier:
             wheel_q = earlier["train/wheels/normal_force"].data
             body = self.ctx["wheel_rail"].wheel_body
             q = np.column_stack([wheel_q[:, body == k].sum(axis=1) for k in self.ws])
             with np.errstate(divide="ignore", invalid="ignore"):
                 use = np.where(q > 0, brake / (self.mu * q), np.where(brake > 0, np.inf, 0.0))
-            ds["train/brakes/adhesion_use"] = Series(use, "-", "brake force / (wheel-rail friction x axle load): "
-                                                     "> 1 means the wheel would slide", names)
-        ds["train/traction/force"] = Series(pull, "N", "tractive force at the head of the train")
-        ds["train/brakes/application_time"] = Series(np.array(self.t_apply), "s", "time the brake was applied "
-                                                     "(inf: never)", time_axis=False)
+            ds["train/brakes/adhesion_use"] = series("train/brakes/adhesion_use", use, names)
+        ds["train/traction/force"] = series("train/traction/force", pull)
+        ds["train/brakes/application_time"] = series("train/brakes/application_time", np.array(self.t_apply))
         return ds
 
     def add_sensors(self, system) -> None:

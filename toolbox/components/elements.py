@@ -9,7 +9,19 @@ from bridgetrain.components.base import Component, Context
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
 from bridgetrain.nonlinear.friction_rules import USES_CLOSING, friction_limit
 from bridgetrain.nonlinear.gap import add_gap
-from bridgetrain.result import Series
+from bridgetrain.catalogue import declare, series
+
+declare("GapElements", "train/connections/{kind}_gap/force", "N", ("time", "element"),
+        "gap element force on its second body (attr body1) along the element axis")
+declare("GapElements", "train/connections/{kind}_gap/coordinate", "m", ("time", "element"),
+        "relative coordinate of the gap element")
+FRICTION_KINDS = {"wedge": "N", "axle_box_friction": "N", "centre_plate_friction": "N m",
+                  "centre_plate_rocking": "N m", "side_bearer_friction": "N"}
+for _kind, _unit in FRICTION_KINDS.items():
+    declare("FrictionElements", f"train/connections/{_kind}/force", _unit, ("time", "element"),
+            "friction force (torque for a rotational element) of the element")
+declare("FrictionElements", "train/connections/{kind}/slip", "-", ("time", "element"),
+        "1 while the friction element slides (|relative rate| > 1e-3), 0 while it sticks")
 
 LIMIT_CHANGE = 5e-3   # a friction limit is rewritten only when it changes by more than 0.5 %
 
@@ -48,11 +60,10 @@ class GapElements(Component):
             force = np.column_stack([np.vectorize(sp.gap.force)(s_val[:, j], v_val[:, j]) for j, sp in enumerate(specs)])
             attrs = {"names": [sp.name for sp in specs], "body1": [sp.body1 for sp in specs]}
             if kind == "coupler":
-                ds["train/couplers/force"] = Series(force, "N", "coupler force, longitudinal, tension positive "
-                                                    "(slack and draft gear)", {"names": self.vehicles.coupler_names})
-            ds[f"train/connections/{kind}_gap/force"] = Series(force, "N", "gap element force on its second body "
-                                                               "along the element axis", attrs)
-            ds[f"train/connections/{kind}_gap/coordinate"] = Series(s_val, "m", "relative coordinate of the gap", attrs)
+                ds["train/couplers/force"] = series("train/couplers/force", force, {"names": self.vehicles.coupler_names})
+            ds[f"train/connections/{kind}_gap/force"] = series(f"train/connections/{kind}_gap/force", force, attrs)
+            ds[f"train/connections/{kind}_gap/coordinate"] = series(f"train/connections/{kind}_gap/coordinate", s_val,
+                                                                    attrs)
         return ds
 
 
@@ -144,12 +155,10 @@ class FrictionElements(Component):
             groups.setdefault(f.kind, []).append(k)
         for kind, idx in groups.items():
             specs = [self.elements[k][0] for k in idx]
-            unit = "N m" if specs[0].rotational else "N"
             force = np.column_stack([system.history(self.s_fr[k][0])[1][:, 0] for k in idx])
             rate = np.column_stack([system.history(self.s_fr[k][1])[1][:, 0] for k in idx])
             attrs = {"names": [sp.name for sp in specs]}
-            ds[f"train/connections/{kind}/force"] = Series(force, unit, "friction force (torque) of the element", attrs)
-            ds[f"train/connections/{kind}/slip"] = Series((np.abs(rate) > 1e-3).astype(np.int8), "-",
-                                                          "1 while sliding (|relative rate| > 1e-3), 0 while sticking",
-                                                          attrs)
+            ds[f"train/connections/{kind}/force"] = series(f"train/connections/{kind}/force", force, attrs)
+            ds[f"train/connections/{kind}/slip"] = series(f"train/connections/{kind}/slip",
+                                                          (np.abs(rate) > 1e-3).astype(np.int8), attrs)
         return ds

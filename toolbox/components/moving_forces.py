@@ -5,7 +5,13 @@ import numpy as np
 
 from bridgetrain.components.base import Component, Context
 from bridgetrain.models.moving_loads import segment_loads
-from bridgetrain.result import Series
+from bridgetrain.catalogue import declare, metric, series
+
+declare("TrainMotion", "train/position", "m", ("time",), "x of the first axle from the span start")
+declare("TrainMotion", "train/speed", "m s-1", ("time",), "train speed")
+declare("TrainMotion", "train/axle_positions", "m", ("axle",), "axle positions behind the first axle")
+declare("TrainMotion", "train/axle_loads", "N", ("axle",), "axle loads")
+metric("TrainMotion", "max_coupler_force", "N", "largest |coupler tension or compression| (NaN without couplers)")
 
 
 class TrainMotion(Component):
@@ -19,13 +25,10 @@ class TrainMotion(Component):
 
     def outputs(self, system, t, earlier: dict) -> dict:
         case = self.case
-        return {
-            "train/position": Series(case.motion.position(t), "m", "x of the first axle from the span start"),
-            "train/speed": Series(case.motion.velocity(t), "m s-1", "train speed"),
-            "train/axle_positions": Series(case.axle_positions, "m", "axle positions behind the first axle",
-                                           time_axis=False),
-            "train/axle_loads": Series(case.axle_loads, "N", "axle loads", time_axis=False),
-        }
+        return {"train/position": series("train/position", case.motion.position(t)),
+                "train/speed": series("train/speed", case.motion.velocity(t)),
+                "train/axle_positions": series("train/axle_positions", case.axle_positions),
+                "train/axle_loads": series("train/axle_loads", case.axle_loads)}
 
     def summary(self, ds) -> dict:
         """max_coupler_force [N]: largest |coupler tension or compression| (NaN without couplers)."""

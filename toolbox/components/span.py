@@ -10,13 +10,40 @@ from bridgetrain.models.span import add_span, span_geometry
 from bridgetrain.models.supports import add_bearings, default_bearings
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
 from bridgetrain.nonlinear.friction_rules import friction_limit
-from bridgetrain.result import Series, summary_metrics
+from bridgetrain.catalogue import declare, metric, series
+from bridgetrain.result import summary_metrics
 from bridgetrain.signals import en1990_cutoff
 
-_KINEMATICS = {"Position": ("displacement", "m"), "Velocity": ("velocity", "m s-1"),
-               "Acceleration": ("acceleration", "m s-2")}
-_SEGMENT = {"Displacement": ("displacement", "m"), "Rotation": ("rotation", "rad"),
-            "Velocity": ("velocity", "m s-1"), "Acceleration": ("acceleration", "m s-2")}
+_FROM_DEAD_LOAD = "from the dead-load equilibrium"
+for _v, _unit in (("displacement", "m"), ("velocity", "m s-1"), ("acceleration", "m s-2")):
+    declare("Span", f"bridge/midspan/{_v}", _unit, ("time", "component"),
+            f"{_v} of the span axis point at x = L/2 (attr x [m]), global x,y,z, {_FROM_DEAD_LOAD}"
+            + ("; attr en1990_cutoff_Hz: upper frequency of the EN 1990 A2 range" if _v == "acceleration" else ""))
+for _v, _unit in (("displacement", "m"), ("velocity", "m s-1"), ("acceleration", "m s-2")):
+    declare("Span", f"bridge/segments/{_v}", _unit, ("time", "segment", "component"),
+            f"{_v} of the segment reference points, global x,y,z, {_FROM_DEAD_LOAD}")
+declare("Span", "bridge/segments/rotation", "rad", ("time", "segment", "component"),
+        f"Tait-Bryan rotations x,y,z of the segments, {_FROM_DEAD_LOAD}")
+declare("Span", "bridge/segments/x", "m", ("segment",), "x of the segment reference points")
+declare("Bearings", "bridge/supports/force", "N", ("time", "bearing", "component"),
+        "bearing force on the span, global x,y,z, train-induced (dead-load reaction subtracted); attr names")
+declare("Bearings", "bridge/supports/friction_force", "N", ("time", "bearing"),
+        "friction force on the span along x in the free-end bearings (sticking from the dead-load state); attr names")
+declare("Bearings", "bridge/supports/longitudinal_force", "N", ("time",),
+        "sum of the longitudinal (x) forces of all bearings on the span, train-induced (fixed bearing + free-end friction)")
+declare("Bearings", "bridge/supports/dead_load_force", "N", ("bearing", "component"),
+        "bearing force on the span under dead load; attr names")
+metric("Span", "max_deflection", "m", "largest downward midspan displacement (positive)")
+metric("Span", "max_acceleration", "m s-2", "largest |vertical midspan acceleration| (raw)")
+metric("Span", "max_acceleration_en1990", "m s-2",
+       "largest |vertical midspan acceleration| after a zero-phase low-pass at the EN 1990 A2 upper frequency")
+metric("Span", "static_deflection", "m", "static midspan deflection of the same train (influence line of the span model)")
+metric("Span", "daf", "-", "max_deflection / static_deflection")
+metric("Bearings", "max_bearing_longitudinal", "N", "largest |bridge/supports/longitudinal_force|")
+metric("Bearings", "max_bearing_vertical", "N", "largest train-induced vertical force of one bearing")
+
+_KINEMATICS = {"Position": "displacement", "Velocity": "velocity", "Acceleration": "acceleration"}
+_SEGMENT = {"Displacement": "displacement", "Rotation": "rotation", "Velocity": "velocity", "Acceleration": "acceleration"}
 
 
 class SpanLoads:
@@ -98,20 +125,12 @@ class Span(Component):
             return system.history(sensor)[1] - self.static[sensor]
 
         for v, sensor in self.s_mid.items():
-            key, unit = _KINEMATICS[v]
-            ds[f"bridge/midspan/{key}"] = Series(
-                hist(sensor), unit, f"span axis point at x = L/2 = {x_mid:g} m, global x,y,z, "
-                "from the dead-load equilibrium", {"x": x_mid})
-        cutoff = self.en1990_cutoff()
-        ds["bridge/midspan/acceleration"].attrs["en1990_cutoff_Hz"] = cutoff
+            ds[f"bridge/midspan/{_KINEMATICS[v]}"] = series(f"bridge/midspan/{_KINEMATICS[v]}", hist(sensor), {"x": x_mid})
+        ds["bridge/midspan/acceleration"].attrs["en1990_cutoff_Hz"] = self.en1990_cutoff()
         for v, sensors in self.s_seg.items():
-            key, unit = _SEGMENT[v]
-            data = np.stack([hist(sn) for sn in sensors], axis=1)
-            desc = ("Tait-Bryan rotations x,y,z of the segments" if v == "Rotation"
-                    else f"{key} of the segment reference points, global x,y,z")
-            ds[f"bridge/segments/{key}"] = Series(data, unit, desc + ", from the dead-load equilibrium")
-        ds["bridge/segments/x"] = Series(self.geometry.x_ref.copy(), "m", "x of the segment reference points",
-                                         time_axis=False)
+            path = f"bridge/segments/{_SEGMENT[v]}"
+            ds[path] = series(path, np.stack([hist(sn) for sn in sensors], axis=1))
+        ds["bridge/segments/x"] = series("bridge/segments/x", self.geometry.x_ref.copy())
         return ds
 
     def en1990_cutoff(self) -> float:
@@ -198,23 +217,16 @@ class Bearings(Component):
         forces = np.stack([sum((sign * system.history(sn)[1] for sn, sign in objs), np.zeros((t.size, 3)))
                            for objs in self.s_brg], axis=1)
         names = [bh.bearing.name for bh in self.handles]
-        ds["bridge/supports/force"] = Series(
-            forces - self.dead[None], "N", "bearing force on the span, global x,y,z, train-induced "
-            "(dead-load reaction subtracted)", {"names": names})
+        ds["bridge/supports/force"] = series("bridge/supports/force", forces - self.dead[None], {"names": names})
         longitudinal = ds["bridge/supports/force"].data[:, :, 0].sum(axis=1)
         if self.s_fric:
             fnames = [bh.bearing.name for _, bh in self.friction]
             # the element's force output is the force on its first body (ground): minus that on the span
             friction = -np.column_stack([system.history(sn)[1][:, 0] for sn in self.s_fric])
-            ds["bridge/supports/friction_force"] = Series(
-                friction, "N", "friction force on the span along x in the free-end bearings (sticking from the "
-                "dead-load state)", {"names": fnames})
+            ds["bridge/supports/friction_force"] = series("bridge/supports/friction_force", friction, {"names": fnames})
             longitudinal = longitudinal + friction.sum(axis=1)
-        ds["bridge/supports/longitudinal_force"] = Series(
-            longitudinal, "N", "sum of the longitudinal (x) forces of all bearings on the span, train-induced "
-            "(fixed bearing + free-end friction)")
-        ds["bridge/supports/dead_load_force"] = Series(
-            self.dead, "N", "bearing force on the span under dead load", {"names": names}, time_axis=False)
+        ds["bridge/supports/longitudinal_force"] = series("bridge/supports/longitudinal_force", longitudinal)
+        ds["bridge/supports/dead_load_force"] = series("bridge/supports/dead_load_force", self.dead, {"names": names})
         return ds
 
     def summary(self, ds) -> dict:

@@ -8,7 +8,20 @@ import numpy as np
 
 from bridgetrain.components.base import Component, Context
 from bridgetrain.models.train_builder import vehicle_spec
-from bridgetrain.result import Series
+from bridgetrain.catalogue import declare, series
+
+declare("Vehicles", "train/bodies/displacement", "m", ("time", "body", "component"),
+        "COG displacement from the static equilibrium, global x,y,z (x relative to the nominal travel); attr names")
+declare("Vehicles", "train/bodies/rotation", "rad", ("time", "body", "component"),
+        "Tait-Bryan rotations x,y,z from the static equilibrium; attr names")
+declare("Vehicles", "train/bodies/acceleration", "m s-2", ("time", "body", "component"),
+        "COG acceleration, global x,y,z; attr names")
+declare("Vehicles", "train/connections/{kind}/force", "N", ("time", "element", "component"),
+        "force of a linear connection on its first body (attr body0), axes of that body; total (static included)")
+declare("Vehicles", "train/connections/{kind}/moment", "N m", ("time", "element", "component"),
+        "moment of a linear connection on its first body (attr body0), axes of that body")
+declare("Vehicles", "train/couplers/force", "N", ("time", "coupler"),
+        "coupler force, longitudinal, tension positive (with clearances: slack and draft gear); attr names")
 
 FREIGHT_OUTPUT_STEP = 2e-3   # s, default sampling of freight-train runs (500 Hz)
 
@@ -141,14 +154,13 @@ class Vehicles(Component):
         disp = np.stack([self.hist(system, s, True) for s in self.s_body["Displacement"]], axis=1)
         disp[:, :, 0] -= travel[:, None]
         names = [b.name for b in self.spec.bodies]
-        ds["train/bodies/displacement"] = Series(disp, "m", "COG displacement from the static equilibrium, "
-                                                 "global x,y,z (x relative to the nominal travel)", {"names": names})
-        ds["train/bodies/rotation"] = Series(
-            np.stack([self.hist(system, s, True) for s in self.s_body["Rotation"]], axis=1),
-            "rad", "Tait-Bryan rotations x,y,z from the static equilibrium", {"names": names})
-        ds["train/bodies/acceleration"] = Series(
-            np.stack([self.hist(system, s) for s in self.s_body["Acceleration"]], axis=1),
-            "m s-2", "COG acceleration, global x,y,z", {"names": names})
+        names = {"names": names}
+        ds["train/bodies/displacement"] = series("train/bodies/displacement", disp, names)
+        ds["train/bodies/rotation"] = series(
+            "train/bodies/rotation", np.stack([self.hist(system, s, True) for s in self.s_body["Rotation"]], axis=1), names)
+        ds["train/bodies/acceleration"] = series(
+            "train/bodies/acceleration", np.stack([self.hist(system, s) for s in self.s_body["Acceleration"]], axis=1),
+            names)
         kinds = {}
         for k, c in enumerate(self.connections):
             kinds.setdefault(c.spec.kind, []).append(k)
@@ -157,13 +169,10 @@ class Vehicles(Component):
             m = np.stack([self.hist(system, self.s_conn[k][1]) for k in idx], axis=1)
             attrs = {"names": [self.connections[k].spec.name for k in idx],
                      "body0": [self.connections[k].spec.body0 for k in idx]}
-            ds[f"train/connections/{kind}/force"] = Series(
-                f, "N", "force of the element on its first body (attr body0), axes of that body; total "
-                "(static included)", attrs)
-            ds[f"train/connections/{kind}/moment"] = Series(m, "N m", "moment of the element on its first body", attrs)
+            ds[f"train/connections/{kind}/force"] = series(f"train/connections/{kind}/force", f, attrs)
+            ds[f"train/connections/{kind}/moment"] = series(f"train/connections/{kind}/moment", m, attrs)
         if "coupler" in kinds:
-            ds["train/couplers/force"] = Series(-ds["train/connections/coupler/force"].data[:, :, 0], "N",
-                                                "coupler force, longitudinal, tension positive",
+            ds["train/couplers/force"] = series("train/couplers/force", -ds["train/connections/coupler/force"].data[:, :, 0],
                                                 {"names": self.coupler_names})
         return ds
 

@@ -23,7 +23,17 @@ import numpy as np
 
 from bridgetrain.components.base import Component, Context
 from bridgetrain.nonlinear.profile_contact import SATURATION, spin_lateral_force, table_from_config
-from bridgetrain.result import Series
+from bridgetrain.catalogue import declare, metric, series
+
+declare("WheelRailContact", "train/wheels/normal_force", "N", ("time", "wheel"),
+        "vertical wheel-rail contact force Q; attr names")
+declare("WheelRailContact", "train/wheels/static_normal_force", "N", ("wheel",), "Q at the static equilibrium; attr names")
+declare("WheelRailContact", "train/wheels/lift", "m", ("time", "wheel"),
+        "gap between wheel and rail, > 0 when the wheel is off the rail; attr names")
+declare("WheelRailContact", "train/wheels/lateral_force", "N", ("time", "wheel"),
+        "lateral force Y of the rail on the wheel, +y (half the wheelset's creep force); attr names")
+metric("WheelRailContact", "max_wheel_unloading", "-", "largest (Q0 - Q) / Q0 of any wheel")
+metric("WheelRailContact", "max_Y_over_Q", "-", "largest |Y| / Q of any wheel while Q > 0.1 Q0")
 
 CREEP_REWRITE = 2e-3        # creep matrices are rewritten when factor or K[5,1] change by more than 0.2 %
 STIFFNESS_REWRITE = 5e-3    # a wheel's normal stiffness is rewritten when it changes by more than 0.5 %
@@ -221,18 +231,16 @@ class WheelRailContact(Component):
         ds = {}
         q, lift, q_static = self.wheel_forces(system, t)
         names = {"names": [w.name for w in spec.wheels]}
-        ds["train/wheels/normal_force"] = Series(q, "N", "vertical wheel-rail contact force Q", names)
-        ds["train/wheels/static_normal_force"] = Series(q_static, "N", "Q at the static equilibrium", names,
-                                                        time_axis=False)
-        ds["train/wheels/lift"] = Series(lift, "m", "gap between wheel and rail, > 0 when the wheel is off the rail",
-                                         names)
+        ds["train/wheels/normal_force"] = series("train/wheels/normal_force", q, names)
+        ds["train/wheels/static_normal_force"] = series("train/wheels/static_normal_force", q_static, names)
+        ds["train/wheels/lift"] = series("train/wheels/lift", lift, names)
         y = np.zeros_like(q)
         for k, ws in enumerate(self.wheelsets):
             creep = system.history(self.s_creep[k])[1]
             for j in ws.wheels:   # linear theory: both wheels of a wheelset share its creep force equally
                 if j is not None:
                     y[:, j] = -0.5 * creep[:, 1]
-        ds["train/wheels/lateral_force"] = Series(y, "N", "lateral force Y of the rail on the wheel, +y", names)
+        ds["train/wheels/lateral_force"] = series("train/wheels/lateral_force", y, names)
         return ds
 
     def summary(self, ds) -> dict:

@@ -27,13 +27,17 @@ def friction_rule(name: str, uses_closing: bool = False):
     return register
 
 
-def friction_limit(rule: str, params: dict, normal: float, closing: bool = False) -> float:
-    """The limit of rule ``rule`` at normal force ``normal`` [N]."""
+def rule_of(rule: str) -> Callable[[dict, float, bool], float]:
+    """The registered rule function ``rule`` (ParameterError naming the registered ones)."""
     try:
-        function = FRICTION_RULES[rule]
+        return FRICTION_RULES[rule]
     except KeyError:
         raise ParameterError("friction rule", rule, "one of " + ", ".join(sorted(FRICTION_RULES))) from None
-    return function(params, normal, closing)
+
+
+def friction_limit(rule: str, params: dict, normal: float, closing: bool = False) -> float:
+    """The limit of rule ``rule`` at normal force ``normal`` [N]."""
+    return rule_of(rule)(params, normal, closing)
 
 
 @friction_rule("wedge", uses_closing=True)

@@ -32,6 +32,7 @@ class _Variables(dict):
 
 
 _VAR = _Variables()
+_POSITION = {None: "localPosition", 0: "localPosition0", 1: "localPosition1"}
 
 
 @dataclass
@@ -54,6 +55,8 @@ class UnilateralContact:
 
 
 def _floats(values) -> list[float]:
+    if isinstance(values, np.ndarray):
+        return values.astype(float).tolist()
     return [float(v) for v in values]
 
 
@@ -211,8 +214,13 @@ class System:
     def move_point(self, marker: int, local, which: int = 0) -> None:
         """Move a frame marker's point (``which`` None) or a relative marker's point ``which``
         (0 or 1) to ``local`` [m] in its body's axes."""
-        name = "localPosition" if which is None else f"localPosition{which}"
-        self.mbs.SetMarkerParameter(int(marker), name, _floats(local))
+        self.mbs.SetMarkerParameter(marker, _POSITION[which], _floats(local))
+
+    def move_points(self, markers, local: np.ndarray, which: int | None = 0) -> None:
+        """``move_point`` for many markers at once: ``local`` (n, 3) [m], one row per marker."""
+        set_parameter, name = self.mbs.SetMarkerParameter, _POSITION[which]
+        for marker, row in zip(markers, np.asarray(local, dtype=float).tolist()):
+            set_parameter(marker, name, row)
 
     def retarget(self, marker: int, body0: int, body1: int | None = None) -> None:
         """Put a frame marker on ``body0`` or a relative marker between ``body0`` and ``body1``;
@@ -255,7 +263,12 @@ class System:
 
     def output(self, obj: int, variable: str):
         """An object's output (``variable`` an Exudyn output name, e.g. "ForceLocal", "Distance")."""
-        return self.mbs.GetObjectOutput(int(obj), _VAR[variable])
+        return self.mbs.GetObjectOutput(obj, _VAR[variable])
+
+    def outputs(self, objects, variable: str) -> list:
+        """``output`` of many objects at once (one lookup of the variable, no per-call overhead)."""
+        get, var = self.mbs.GetObjectOutput, _VAR[variable]
+        return [get(o, var) for o in objects]
 
     def body_point_output(self, body: int, variable: str, local) -> np.ndarray:
         return np.asarray(self.mbs.GetObjectOutputBody(int(body), _VAR[variable], localPosition=_floats(local)))

@@ -3,11 +3,13 @@ stops, nonlinear/gap.py) and dry friction (bristle stick-slip, nonlinear/frictio
 limits follow a rule of nonlinear/friction_rules.py."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from bridgetrain.components.base import Component, Context
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
-from bridgetrain.nonlinear.friction_rules import USES_CLOSING, friction_limit
+from bridgetrain.nonlinear.friction_rules import USES_CLOSING, rule_of
 from bridgetrain.nonlinear.gap import add_gap
 from bridgetrain.catalogue import declare, series
 
@@ -26,6 +28,14 @@ declare("FrictionElements", "train/connections/{kind}/slip", "-", ("time", "elem
 LIMIT_CHANGE = 5e-3   # a friction limit is rewritten only when it changes by more than 0.5 %
 
 
+@dataclass
+class GapElement:
+    """One gap element: its spec (models.vehicle.GapElementSpec) and system element."""
+
+    spec: object
+    element: object
+
+
 class GapElements(Component):
     """Every gap element of the train spec (coupler slack, side-bearer clearance, axle-box
     pedestal gaps). Outputs per kind: the force on the second body along the element axis
@@ -40,21 +50,22 @@ class GapElements(Component):
         self.elements = []
         for g in veh.spec.gaps:
             b0, b1, l0, l1 = veh.local_points(g.body0, g.body1, g.position)
-            self.elements.append((g, add_gap(system, b0, b1, l0, l1, g.axis, g.gap)))
-        self.element_of = {g.name: el for g, el in self.elements}
+            self.elements.append(GapElement(g, add_gap(system, b0, b1, l0, l1, g.axis, g.gap)))
+        self.element_of = {e.spec.name: e.element for e in self.elements}
         ctx.parts["gaps"] = self
 
     def add_sensors(self, system) -> None:
-        self.s_nl = [(system.object_sensor(el.connector, "Force"), system.object_sensor(el.connector, "Displacement"),
-                      system.object_sensor(el.connector, "Velocity")) for _, el in self.elements]
+        self.s_nl = [(system.object_sensor(e.element.connector, "Force"),
+                      system.object_sensor(e.element.connector, "Displacement"),
+                      system.object_sensor(e.element.connector, "Velocity")) for e in self.elements]
 
     def outputs(self, system, t, earlier: dict) -> dict:
         ds = {}
         groups = {}
-        for k, (g, _) in enumerate(self.elements):
-            groups.setdefault(g.kind, []).append(k)
+        for k, e in enumerate(self.elements):
+            groups.setdefault(e.spec.kind, []).append(k)
         for kind, idx in groups.items():
-            specs = [self.elements[k][0] for k in idx]
+            specs = [self.elements[k].spec for k in idx]
             s_val = np.column_stack([system.history(self.s_nl[k][1])[1][:, 0] for k in idx])
             v_val = np.column_stack([system.history(self.s_nl[k][2])[1][:, 0] for k in idx])
             force = np.column_stack([np.vectorize(sp.gap.force)(s_val[:, j], v_val[:, j]) for j, sp in enumerate(specs)])
@@ -67,13 +78,16 @@ class GapElements(Component):
         return ds
 
 
+@dataclass(frozen=True)
 class NormalForceSource:
     """Where a friction element reads its normal force N [N]: the vertical (local z) force of a
-    linear connection, or the force of a gap element; ``closing`` is the source's vertical rate
-    > 0 (the spring set closes)."""
+    linear connection (``component`` 2 of ForceLocal), or the force of a gap element
+    (``component`` None); ``closing`` is the source's vertical rate > 0 (the spring set closes)."""
 
-    def __init__(self, obj: int, force: str, component: int, rate: str):
-        self.obj, self.force, self.component, self.rate = obj, force, component, rate
+    obj: int
+    force: str
+    component: int | None
+    rate: str
 
     def normal(self, system) -> float:
         value = system.output(self.obj, self.force)
@@ -82,6 +96,18 @@ class NormalForceSource:
     def closing(self, system) -> bool:
         value = system.output(self.obj, self.rate)
         return float(value[self.component] if self.component is not None else value) > 0.0
+
+
+@dataclass
+class FrictionElement:
+    """One friction element: its spec, system element, normal-force source (index into the
+    component's unique sources) and limit rule."""
+
+    spec: object         # models.vehicle.FrictionElementSpec
+    element: object      # system.CoordinateElement
+    source: int
+    rule: object         # nonlinear.friction_rules function
+    uses_closing: bool
 
 
 class FrictionElements(Component):
@@ -97,7 +123,8 @@ class FrictionElements(Component):
     def build(self, system, ctx: Context) -> None:
         veh = ctx["vehicles"]
         gaps = ctx.get("gaps")
-        self.elements = []   # (FrictionElementSpec, CoordinateElement, NormalForceSource)
+        self.elements = []   # FrictionElement
+        self.sources = []    # unique NormalForceSource, read once per update
         for f in veh.spec.frictions:
             b0, b1, l0, l1 = veh.local_points(f.body0, f.body1, f.position)
             el = add_friction(system, b0, b1, l0, l1, f.axis,
@@ -106,8 +133,13 @@ class FrictionElements(Component):
                               rotation=f.rotational, stops=f.stops)
             if f.stops is None:  # pure friction is off for the static solution: inactive until released
                 system.set_active(el.connector, False)
-            self.elements.append((f, el, self.source(veh, gaps, f.source)))
+            source = self.source(veh, gaps, f.source)
+            if source not in self.sources:
+                self.sources.append(source)
+            self.elements.append(FrictionElement(f, el, self.sources.index(source), rule_of(f.rule),
+                                                 f.rule in USES_CLOSING))
         self.limits = {}
+        self._read_plan = {}
 
     @staticmethod
     def source(veh, gaps, name: str) -> NormalForceSource:
@@ -118,43 +150,63 @@ class FrictionElements(Component):
         raise KeyError(f"friction source {name!r} is neither a connection nor a gap element")
 
     def add_sensors(self, system) -> None:
-        self.s_fr = [(system.object_sensor(el.connector, "Force"), system.object_sensor(el.connector, "Velocity"))
-                     for _, el, _ in self.elements]
+        self.s_fr = [(system.object_sensor(e.element.connector, "Force"),
+                      system.object_sensor(e.element.connector, "Velocity")) for e in self.elements]
 
     def update_limits(self, system) -> None:
-        normal, closing = {}, {}
-        for k, (f, el, source) in enumerate(self.elements):
-            key = source.obj, source.force
-            if key not in normal:
-                normal[key] = source.normal(system)
-            if f.rule in USES_CLOSING and key not in closing:
-                closing[key] = source.closing(system)
-            limit = friction_limit(f.rule, f.params, normal[key], closing.get(key, False))
-            last = self.limits.get(k)
+        """Limits from each element's rule at its source's current normal force."""
+        normal = self.read(system, "force")
+        closing = self.read(system, "rate", signed=True) if any(e.uses_closing for e in self.elements) else None
+        limits = self.limits
+        for k, e in enumerate(self.elements):
+            limit = e.rule(e.spec.params, normal[e.source], e.uses_closing and closing[e.source] > 0.0)
+            last = limits.get(k)
             if last is None or abs(limit - last) > LIMIT_CHANGE * max(last, 1.0):
-                system.set_friction_limit(el, limit)
-                self.limits[k] = limit
+                system.set_friction_limit(e.element, limit)
+                limits[k] = limit
+
+    def _groups(self, which: str, wanted) -> list:
+        """[(variable, component, [source index], [object])] of the wanted sources by output."""
+        groups = {}
+        for i in wanted:
+            src = self.sources[i]
+            groups.setdefault((getattr(src, which), src.component), []).append(i)
+        return [(var, comp, idx, [self.sources[i].obj for i in idx]) for (var, comp), idx in groups.items()]
+
+    def read(self, system, which: str, signed: bool = False) -> list:
+        """The sources' current normal forces (|.|) or vertical rates (only the sources of rules
+        that use them), one per unique source, read one output type at a time."""
+        if which not in self._read_plan:
+            wanted = range(len(self.sources)) if which == "force" else \
+                sorted({e.source for e in self.elements if e.uses_closing})
+            self._read_plan[which] = self._groups(which, wanted)
+        out = [0.0] * len(self.sources)
+        for variable, component, idx, objects in self._read_plan[which]:
+            for i, value in zip(idx, system.outputs(objects, variable)):
+                value = float(value[component] if component is not None else value)
+                out[i] = value if signed else abs(value)
+        return out
 
     def update(self, system, step) -> None:
         if self.elements and step.slow_due:
             self.update_limits(system)
 
     def after_static(self, system) -> None:
-        for _, el, _ in self.elements:
-            system.set_active(el.connector, True)
+        for e in self.elements:
+            system.set_active(e.element.connector, True)
         if self.elements:
             self.update_limits(system)
-        system.start_sticking([el for _, el, _ in self.elements])
+        system.start_sticking([e.element for e in self.elements])
 
     def outputs(self, system, t, earlier: dict) -> dict:
         """Per kind: the friction force (torque) of the element and its state, slip = 1 while
         sliding (|relative rate| > 1 mm/s), 0 while sticking."""
         ds = {}
         groups = {}
-        for k, (f, _, _) in enumerate(self.elements):
-            groups.setdefault(f.kind, []).append(k)
+        for k, e in enumerate(self.elements):
+            groups.setdefault(e.spec.kind, []).append(k)
         for kind, idx in groups.items():
-            specs = [self.elements[k][0] for k in idx]
+            specs = [self.elements[k].spec for k in idx]
             force = np.column_stack([system.history(self.s_fr[k][0])[1][:, 0] for k in idx])
             rate = np.column_stack([system.history(self.s_fr[k][1])[1][:, 0] for k in idx])
             attrs = {"names": [sp.name for sp in specs]}

@@ -107,6 +107,7 @@ class WheelRailContact(Component):
                 load = system.add_force(system.add_point(body, w.offset))
             self.wheels.append(Wheel(contact, int(body_of[k]), offsets[k], float(rail_y[k]), load))
         self.wheel_body = body_of
+        self.wheel_markers = [w.contact.marker for w in self.wheels]
         self.wheel_offsets = offsets
         self.wheel_rail_y = rail_y
         self.current_body = np.full(len(spec.wheels), self.ground, dtype=int)
@@ -122,6 +123,8 @@ class WheelRailContact(Component):
             wheel = system.add_frame(veh.bodies[i], [0.0, 0.0, -law.wheel_radius])
             self.wheelsets.append(Wheelset(i, system.add_spring_damper(rail, wheel, K, D), rail, law))
         self.creep_body = np.full(len(self.wheelsets), self.ground, dtype=int)
+        self.wheel_contacts = [w.contact.contact for w in self.wheels]
+        self.creep_connectors = [ws.connector for ws in self.wheelsets]
         self.ws_body = np.array([ws.body for ws in self.wheelsets], dtype=int)
         ws_of = {ws.body: k for k, ws in enumerate(self.wheelsets)}
         pairs = [[None, None] for _ in self.wheelsets]
@@ -174,13 +177,13 @@ class WheelRailContact(Component):
         # on level rigid ground the rail point's x does not enter the gap or the creep terms:
         # only markers on the span (or on a rail profile) move, plus those changing body
         moving = (body != self.ground) | (body != self.current_body) | (self.profile is not None)
-        for k in np.flatnonzero(moving):
-            marker = self.wheels[k].contact.marker
-            if body[k] != self.current_body[k]:
-                system.retarget(marker, int(body[k]), int(self.vehicles.bodies[self.wheel_body[k]]))
-                system.set_axis(marker, self.normals[int(body[k])])
-                self.current_body[k] = body[k]
-            system.move_point(marker, local[k], 0)
+        markers = self.wheel_markers
+        for k in np.flatnonzero(body != self.current_body):
+            system.retarget(markers[k], int(body[k]), int(self.vehicles.bodies[self.wheel_body[k]]))
+            system.set_axis(markers[k], self.normals[int(body[k])])
+            self.current_body[k] = body[k]
+        moving = np.flatnonzero(moving)
+        system.move_points([markers[k] for k in moving], local[moving], 0)
         if not self.wheelsets:
             return
         xs = xb[self.ws_body]
@@ -338,11 +341,12 @@ class ProfileContact(Component):
     def apply(self, system, xs: np.ndarray, speed: float) -> None:
         contact, table = self.contact, self.table
         wheelsets = contact.wheelsets
-        gap = np.array([system.output(w.contact.contact, "Distance") for w in contact.wheels], dtype=float)
+        gap = np.array(system.outputs(contact.wheel_contacts, "Distance"), dtype=float)
         q_wheel = np.maximum(0.0, -contact.stiffness * gap)
-        u = np.array([system.output(ws.connector, "DisplacementLocal")[1] for ws in wheelsets])
-        fy = np.array([system.output(ws.connector, "ForceLocal")[1] for ws in wheelsets])
-        mz = np.array([system.output(ws.connector, "TorqueLocal")[2] for ws in wheelsets])
+        connectors = contact.creep_connectors
+        u = np.array([v[1] for v in system.outputs(connectors, "DisplacementLocal")])
+        fy = np.array([v[1] for v in system.outputs(connectors, "ForceLocal")])
+        mz = np.array([v[2] for v in system.outputs(connectors, "TorqueLocal")])
         wl = np.array([ws.wheels[0] for ws in wheelsets])
         wr = np.array([ws.wheels[1] for ws in wheelsets])
         n_left, n_right = q_wheel[wl], q_wheel[wr]
@@ -418,7 +422,7 @@ class RailProfileDamping(Component):
             return
         xw = contact.xw
         vw = system.velocities()[self.vehicles.x_index][contact.wheel_body]
-        in_contact = np.array([system.output(w.contact.contact, "Distance") < 0 for w in contact.wheels])
+        in_contact = np.array(system.outputs(contact.wheel_contacts, "Distance")) < 0
         f = np.where(in_contact, contact.damping * self.rail_slope(xw) * vw, 0.0)
         for k, w in enumerate(contact.wheels):
             if w.damping_load is not None:

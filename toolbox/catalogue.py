@@ -118,5 +118,6 @@ def markdown() -> str:
     return "\n".join(lines) + "\n"
 
 
-if __name__ == "__main__":
-    print(markdown(), end="")
+if __name__ == "__main__":   # run as a script: use the imported module, where the declarations land
+    from bridgetrain import catalogue as _catalogue
+    print(_catalogue.markdown(), end="")

@@ -111,3 +111,25 @@ def test_report_of_an_older_layout(study_file, tmp_path):
     full = build_report(study_file, tmp_path / "new.pdf")
     out = build_report(old, tmp_path / "old.pdf")
     assert "daf_vs_speed" not in out["figures"] and out["pages"] == full["pages"] - 1
+
+
+def test_accelerating_study_is_compared_with_the_traction_force(tmp_path):
+    """The report takes the study's figures and EN reference from the study registry: an
+    accelerating study's bearing forces are drawn against the EN 1991-2 traction force (33 kN/m
+    x L, the value the study stores), not the braking force."""
+    from bridgetrain import en1991
+    from bridgetrain.report import _figures
+
+    path = tmp_path / "accel.h5"
+    case = bt.Case.from_dict({"train": {"kind": "freight", "wagons": 1}, "solver": {"end_time": 0.4}})
+    studies.run("accelerating", case, path, {"forces": [200e3], "variants": ["linear"]}, workers=1, progress=False)
+    with open_results(path) as f:
+        figures = dict(_figures(f, bt.Case.from_toml_text(f["config"][()].decode()), "ballasted"))
+        assert "bearing_longitudinal_by_run" in figures and "acceleration_vs_speed" not in figures
+        fig, ax = figures["bearing_longitudinal_by_run"]()
+        labels = [line.get_label() for line in ax.lines]
+        assert any("traction force 33 kN/m" in lab for lab in labels), labels
+        x = [line.get_xdata()[0] for line in ax.lines if "traction" in line.get_label()][0]
+        assert x == pytest.approx(en1991.traction_force(case.span.length) / 1e3)
+        fig, ax = figures["bearing_longitudinal"]()
+        assert any("traction" in line.get_label() for line in ax.lines)

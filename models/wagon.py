@@ -41,7 +41,9 @@ def wagon_spec(preset: str, tag: str, clearances: bool = False,
     gaps (longitudinal, lateral) with bump stops instead of linear springs. ``friction``: the
     spring sets' vertical viscous stand-in is replaced by friction wedges (limit
     mu Q / (tan a -+ mu), Q = wedge share of the spring-set force) and the centre plate gets its
-    yaw friction torque (2/3) mu N R, and the axle-box crowns friction mu N (x and y)."""
+    yaw friction torque (2/3) mu N R, and the axle-box crowns friction mu N (x and y); every
+    registered element family (nonlinear/families.py) adds its elements too (side-bearer
+    friction mu N along x)."""
     d = wagon_preset_data(preset)
     body, bogie, susp, ax = d["body"], d["bogie"], d["suspension"], d["axles"]
     cargo = d.get("cargo", {"mass": 0.0})
@@ -103,6 +105,12 @@ def wagon_spec(preset: str, tag: str, clearances: bool = False,
                         "axle_box_friction", f"{tag}.{name}.{'xy'[axis_index]}.friction", f"{tag}.{b0}", f"{tag}.{b1}",
                         tuple(float(v) for v in pos), axis, False, f"{tag}.{name}", "coulomb",
                         {"mu": nl["axle_box_crown_mu"]}, nl["axle_box_sticking_stiffness"], stops))
+        from bridgetrain.models.vehicle import FrictionElementSpec as _Friction
+        from bridgetrain.nonlinear.families import ConnectionSite, extra_elements
+        site = ConnectionSite(kind, f"{tag}.{name}", f"{tag}.{b0}", f"{tag}.{b1}", tuple(float(v) for v in pos),
+                              nl, bogie, clearances, friction)
+        for element in extra_elements(site):   # registered element families (nonlinear/families.py)
+            (spec.frictions if isinstance(element, _Friction) else spec.gaps).append(element)
         if clearances and kind == "side_bearer":
             from bridgetrain.nonlinear.gap import GapSpec
             gap = GapSpec(-nl["side_bearer_clearance"], 1.0, nl["side_bearer_stop_stiffness"], c[2])

@@ -14,6 +14,8 @@ import math
 from bridgetrain.errors import ConfigError, closest
 
 OPTIONAL_TABLES = ("meta", "brakes")
+# keys added after files were written: optional, checked when given (defaults in their modules)
+OPTIONAL_KEYS = {("nonlinear", "side_bearer_mu"), ("nonlinear", "side_bearer_sticking_stiffness")}
 CHOICES = {("cargo", "attachment"): ("rigid", "elastic"), ("brakes", "shoe"): ("composite", "cast-iron", "constant")}
 POSITIVE = {("body", "mass"), ("bogie", "mass"), ("bogie", "wheelset_mass"), ("bogie", "side_frame_mass"),
             ("bogie", "bolster_mass"), ("bogie", "wheel_radius"), ("bogie", "contact_half_spacing"),
@@ -21,7 +23,8 @@ POSITIVE = {("body", "mass"), ("bogie", "mass"), ("bogie", "wheelset_mass"), ("b
 RANGES = {("nonlinear", "wedge_angle"): (0.0, 90.0, "deg, > 0 and < 90"),
           ("nonlinear", "wedge_mu"): (0.0, 1.0, "[-], >= 0 and < 1"),
           ("nonlinear", "centre_plate_mu"): (0.0, 1.0, "[-], >= 0 and < 1"),
-          ("nonlinear", "axle_box_crown_mu"): (0.0, 1.0, "[-], >= 0 and < 1")}
+          ("nonlinear", "axle_box_crown_mu"): (0.0, 1.0, "[-], >= 0 and < 1"),
+          ("nonlinear", "side_bearer_mu"): (0.0, 1.0, "[-], >= 0 and < 1")}
 
 
 def _kind(value) -> str:
@@ -80,7 +83,7 @@ def validate_wagon(data: dict, template: dict, source: str) -> None:
             needed = {"mass": keys["mass"]}
         for key, value in needed.items():
             if key not in given:
-                if table == "meta":
+                if table == "meta" or (table, key) in OPTIONAL_KEYS:
                     continue
                 raise ConfigError("train.wagon", source, f"[{table}] {key}: a {_kind(value)} (missing)")
             _check_value(source, table, key, given[key], value)

@@ -42,9 +42,10 @@ class Vehicles(Component):
     name = "vehicles"
     updates_before_static = True
 
-    def __init__(self, case):
+    def __init__(self, case, spec=None):
+        """The case's train (``spec``: a models.vehicle.VehicleSpec instead, e.g. a test rig)."""
         self.case = case
-        self.spec, self.coupler_names = vehicle_spec(case.config)
+        self.spec, self.coupler_names = vehicle_spec(case.config) if spec is None else (spec, [])
         self.rail_height = case.config["bridge"]["rail_height"]
         self.gravity = case.config["solver"]["gravity"]
         out = case.config["solver"]["output_step"]

@@ -94,6 +94,9 @@ def series(path: str, data, attrs: dict | None = None, description: str | None =
     return Series(np.asarray(data), out.unit, description or out.description, dict(attrs or {}), out.time_axis)
 
 
+declare("Result", "time", "s", ("time",), "output times (the dimension scale of every time series)")
+
+
 def load_all() -> None:
     """Import every module that declares outputs (components, studies)."""
     import bridgetrain.components  # noqa: F401

@@ -78,6 +78,12 @@ def main(argv=None) -> int:
     except ConfigError as exc:
         print(f"bridgetrain: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        out = getattr(args, "output", None)
+        where = f"; finished runs are kept in {out}: run the same command again to resume" \
+            if args.command in ("study", "sweep") and out else ""
+        print(f"bridgetrain: interrupted{where}", file=sys.stderr)
+        return 130
 
 
 def _cmd_check(args) -> int:

@@ -62,7 +62,8 @@ def execute(spec: tuple):
 
 
 class InlineExecutor(Executor):
-    """Runs each submitted call at once in this process (workers = 1)."""
+    """Runs each submitted call at once in this process (workers = 1). ``run_study`` does not
+    submit to it: it runs its specs one by one, each stored before the next starts."""
 
     def submit(self, fn, *args, **kwargs):
         fut = Future()
@@ -117,12 +118,13 @@ def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], pa
     results = {}
     try:
         show = True if (progress and inline) else (watcher.queue if watcher else False)
-        futures = {executor.submit(execute, (base.toml, s, show)): s for s in todo}
-        for fut in as_completed(futures):
-            s = futures[fut]
-            try:
-                res = fut.result()
-            except Exception as exc:  # a worker died or raised outside the simulation
+        if inline:   # one run at a time, each on disk before the next starts
+            finished = ((s, _outcome(lambda s=s: execute((base.toml, s, show)))) for s in todo)
+        else:
+            futures = {executor.submit(execute, (base.toml, s, show)): s for s in todo}
+            finished = ((futures[fut], _outcome(fut.result)) for fut in as_completed(futures))
+        for s, (res, exc) in finished:
+            if exc is not None:  # a worker died or raised outside the simulation
                 res = _failed(base, s, exc)
             results[res.name] = res
             store.add(res)
@@ -139,6 +141,14 @@ def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], pa
         if close is not None:
             close()
     return results
+
+
+def _outcome(call):
+    """(result, None) or (None, exception) of ``call()``; KeyboardInterrupt passes through."""
+    try:
+        return call(), None
+    except Exception as exc:  # noqa: BLE001 - recorded as a failed run
+        return None, exc
 
 
 def _failed(base: Case, spec: RunSpec, exc: Exception):

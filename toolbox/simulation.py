@@ -18,11 +18,9 @@ from bridgetrain.case import Case
 from bridgetrain.components import components_for
 from bridgetrain.components.base import Component, Context, Step
 from bridgetrain.errors import SolverError
-from bridgetrain.catalogue import declare, series
+from bridgetrain.catalogue import series
 from bridgetrain.result import Result
 from bridgetrain.system import System
-
-declare("Simulation", "time", "s", ("time",), "output times (the dimension scale of every time series)")
 
 SLOW_UPDATE = 2.0e-3  # s, interval of the lagged nonlinear updates (profile law, friction limits)
 

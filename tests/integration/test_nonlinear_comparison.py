@@ -1,7 +1,9 @@
 """Linear vs nonlinear: the R1 freight crossing with every nonlinear element on vs off.
 
 Both runs finish; the differences in deck peak deflection, EN 1990 deck acceleration, wheel
-unloading and coupler forces are printed (for the closing note and a reader of the test log).
+unloading and coupler forces are printed (for the closing note and a reader of the test log)
+and bounded by what the physics says (the exact values are pinned by
+tests/verification/test_refactor_regression.py).
 The speed requirement (nonlinear within 2x the linear wall time) is measured in
 bench/bench_nonlinear.py, not asserted here: timings in tests depend on the machine's load.
 """
@@ -29,6 +31,16 @@ def test_nonlinear_vs_linear_r1():
     print("\nR1 linear vs nonlinear:\n  " + "\n  ".join(lines))
     # the deck peak is governed by the axle loads: nonlinear elements in the running gear change it little
     assert nonlinear.summary["max_deflection"] == pytest.approx(linear.summary["max_deflection"], rel=0.05)
+    # on smooth track the friction wedges stick: the bogie's secondary path is then stiffer than the
+    # linear spring-damper stand-in and passes more of the 30-40 Hz content to the deck (measured +86 %);
+    # below +20 % the wedges no longer stick (or the stand-in changed): look before relaxing the bound
+    ratio = nonlinear.summary["max_acceleration_en1990"] / linear.summary["max_acceleration_en1990"]
+    assert 1.2 < ratio < 3.0, ratio
+    # the stiff stuck suspension keeps the wheel loads steadier on a smooth track (measured -22 %)
+    ratio = nonlinear.summary["max_wheel_unloading"] / linear.summary["max_wheel_unloading"]
+    assert 0.5 < ratio < 1.0, ratio
+    # the couplers carry the pull either way: the same order of magnitude, slack or not
+    assert 0.2 < cn / cl < 5.0, (cl, cn)
     assert "train/connections/wedge/slip" in nonlinear.datasets
     assert "bridge/supports/friction_force" in nonlinear.datasets
 

@@ -39,8 +39,10 @@ def test_nonlinear_vs_linear_r1():
     # the stiff stuck suspension keeps the wheel loads steadier on a smooth track (measured -22 %)
     ratio = nonlinear.summary["max_wheel_unloading"] / linear.summary["max_wheel_unloading"]
     assert 0.5 < ratio < 1.0, ratio
-    # the couplers carry the pull either way: the same order of magnitude, slack or not
-    assert 0.2 < cn / cl < 5.0, (cl, cn)
+    # no running resistance is modelled: at constant speed the wagons behind the driven first one
+    # coast inside the coupler slack, so the slack couplers stay unloaded (the linear ones carry
+    # the small oscillations of the train, some kN)
+    assert cn <= 0.1 * cl, (cl, cn)
     assert "train/connections/wedge/slip" in nonlinear.datasets
     assert "bridge/supports/friction_force" in nonlinear.datasets
 

@@ -4,7 +4,8 @@ Usage: python bench/bench_refactor.py PYTHON_BEFORE PYTHON_AFTER
 Each interpreter has one bridgetrain installed (e.g. the commit before the change in its own
 venv, and this tree). The cases (R1 linear, R1 with every nonlinear element, one HSLM-A1
 crossing of the default span) run alternately, before/after, each in a fresh process on one
-core; prints the wall times and the after/before ratios (goal: within 5 %).
+core, interleaved, best of ``repeats``; prints the wall times and the after/before ratios
+(goal: within 5 %).
 """
 from __future__ import annotations
 
@@ -32,10 +33,13 @@ def measure(python: str, case: dict) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def main(before: str, after: str, repeats: int = 1) -> None:
+def main(before: str, after: str, repeats: int = 2) -> None:
     for name, case in CASES.items():
-        b = min((measure(before, case) for _ in range(repeats)), key=lambda r: r["wall"])
-        a = min((measure(after, case) for _ in range(repeats)), key=lambda r: r["wall"])
+        runs = {"before": [], "after": []}
+        for _ in range(repeats):   # interleaved, so a drift of the machine's speed hits both
+            runs["before"].append(measure(before, case))
+            runs["after"].append(measure(after, case))
+        b, a = (min(runs[k], key=lambda r: r["wall"]) for k in ("before", "after"))
         print(f"{name}: before {b['wall']:.2f} s, after {a['wall']:.2f} s for {a['simulated']:.2f} s simulated "
               f"(after/before {a['wall'] / b['wall']:.3f}; wall/simulated {a['wall'] / a['simulated']:.2f})", flush=True)
 

@@ -70,13 +70,22 @@ def metric(owner: str, name: str, unit: str, description: str) -> Metric:
 
 def lookup(path: str) -> Output:
     """The declaration of a dataset path (exact, else the first matching pattern); KeyError if none."""
-    load_all()
+    found = _find(path)
+    if found is None:      # maybe declared by a module not imported yet
+        load_all()
+        found = _find(path)
+    if found is not None:
+        return found
+    raise KeyError(f"dataset {path!r} is not in the output catalogue (toolbox/catalogue.py)")
+
+
+def _find(path: str) -> Output | None:
     if path in OUTPUTS and "{" not in path:
         return OUTPUTS[path]
     matches = [out for regex, out in _PATTERNS if regex.match(path)]
     if matches:   # the most specific pattern (most literal characters) wins
         return max(matches, key=lambda o: len(re.sub(r"{[a-z_]+}", "", o.path)))
-    raise KeyError(f"dataset {path!r} is not in the output catalogue (toolbox/catalogue.py)")
+    return None
 
 
 def metric_unit(name: str) -> str:

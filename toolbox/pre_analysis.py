@@ -48,7 +48,7 @@ def midspan_influence(case) -> tuple[np.ndarray, object]:
         for col, (slot, axis) in enumerate(((0, 2), (1, 0), (1, 1))):
             forces, moments = np.zeros((n, 3)), np.zeros((n, 3))
             (forces if slot == 0 else moments)[i, axis] = unit
-            span.loads.loaded[:] = True          # write every segment
+            span.loads.loaded = np.ones(n, dtype=bool)          # write every segment
             span.loads.add_segment_loads(forces, moments)
             span.loads.flush(system)
             system.solve_static()

@@ -181,6 +181,12 @@ class System:
         """New force [N] or torque [N m] vector of a load."""
         self.mbs.SetLoadParameter(int(load), "loadVector", _floats(vector))
 
+    def set_loads(self, loads, vectors: np.ndarray) -> None:
+        """``set_load`` for many loads at once: ``vectors`` (n, 3), one row per load."""
+        set_parameter = self.mbs.SetLoadParameter
+        for load, row in zip(loads, np.asarray(vectors, dtype=float).tolist()):
+            set_parameter(load, "loadVector", row)
+
     def set_active(self, obj: int, active: bool) -> None:
         """Switch a connector or joint on or off."""
         self.mbs.SetObjectParameter(int(obj), "activeConnector", bool(active))

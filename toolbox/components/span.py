@@ -54,9 +54,14 @@ class SpanLoads:
     def __init__(self, geometry, handles):
         self.geometry, self.handles = geometry, handles
         self.length = float(geometry.x_ref[-1])
-        n = geometry.x_ref.size
-        self.forces, self.moments = np.zeros((n, 3)), np.zeros((n, 3))
-        self.loaded = np.zeros(n, dtype=bool)
+        self.n = geometry.x_ref.size
+        self.forces = self.moments = None     # nothing this step yet
+        self.loaded = np.zeros(self.n, dtype=bool)
+
+    def _arrays(self):
+        if self.forces is None:
+            self.forces, self.moments = np.zeros((self.n, 3)), np.zeros((self.n, 3))
+        return self.forces, self.moments
 
     def add(self, x, y, z: float, force) -> None:
         """Point forces ``force`` (n, 3) [N] at (x, y, z) [m] (z above the span axis); points off
@@ -65,22 +70,31 @@ class SpanLoads:
         force = np.asarray(force, dtype=float)
         on = (x > 0.0) & (x < self.length) & np.any(force != 0.0, axis=1)
         if np.any(on):
-            add_equivalent_loads(self.geometry, x[on], np.broadcast_to(y, x.shape)[on], z, force[on],
-                                 self.forces, self.moments)
+            forces, moments = self._arrays()
+            add_equivalent_loads(self.geometry, x[on], np.broadcast_to(y, x.shape)[on], z, force[on], forces, moments)
 
     def add_segment_loads(self, forces: np.ndarray, moments: np.ndarray) -> None:
-        """Add per-segment force (N, 3) [N] and moment (N, 3) [N m] at the reference points."""
-        self.forces += forces
-        self.moments += moments
+        """Add per-segment force (N, 3) [N] and moment (N, 3) [N m] at the reference points (the
+        arrays are taken over when nothing else was added this step)."""
+        if self.forces is None:
+            self.forces, self.moments = forces, moments
+        else:
+            self.forces = self.forces + forces
+            self.moments = self.moments + moments
 
     def flush(self, system) -> None:
-        active = np.any(self.forces != 0.0, axis=1) | np.any(self.moments != 0.0, axis=1)
-        for i in np.flatnonzero(active | self.loaded):
-            system.set_load(self.handles.force_loads[i], self.forces[i])
-            system.set_load(self.handles.torque_loads[i], self.moments[i])
+        if self.forces is None:
+            rows, active = np.flatnonzero(self.loaded), np.zeros(self.n, dtype=bool)
+            forces = moments = np.zeros((rows.size, 3))
+        else:
+            active = np.any(self.forces != 0.0, axis=1) | np.any(self.moments != 0.0, axis=1)
+            rows = np.flatnonzero(active | self.loaded)
+            forces, moments = self.forces[rows], self.moments[rows]
+        if rows.size:
+            system.set_loads([self.handles.force_loads[i] for i in rows], forces)
+            system.set_loads([self.handles.torque_loads[i] for i in rows], moments)
         self.loaded = active
-        self.forces[:] = 0.0
-        self.moments[:] = 0.0
+        self.forces = self.moments = None
 
 
 class Span(Component):

@@ -45,6 +45,7 @@ class Vehicles(Component):
     def __init__(self, case, spec=None):
         """The case's train (``spec``: a models.vehicle.VehicleSpec instead, e.g. a test rig)."""
         self.case = case
+        self.motion = case.motion     # the speed profile (SpeedProfile), read every step
         self.spec, self.coupler_names = vehicle_spec(case.config) if spec is None else (spec, [])
         self.rail_height = case.config["bridge"]["rail_height"]
         self.gravity = case.config["solver"]["gravity"]
@@ -112,7 +113,7 @@ class Vehicles(Component):
         if drive is not None and drive.active:
             step.speed = float(np.mean(v_x[self.ws_bodies]))
         else:
-            step.speed = float(self.case.motion.velocity(step.t))
+            step.speed = float(self.motion.velocity(step.t))
 
     def after_static(self, system) -> None:
         """Linear stiffness that only held the static equilibrium (axle boxes inside their
@@ -129,7 +130,7 @@ class Vehicles(Component):
     def start(self, system) -> None:
         """The train moves at the initial speed from the first step (the static solution has none)."""
         v = system.initial_velocities()
-        v[self.x_index] = self.case.motion.velocity(0.0)
+        v[self.x_index] = self.motion.velocity(0.0)
         system.set_initial_velocities(v)
         shift = self.case.config["train"]["initial_lateral_shift"]
         if shift and self.case.config["train"]["kind"] == "wheelset":
@@ -147,7 +148,7 @@ class Vehicles(Component):
         if drive is not None:
             first = self.s_body["Displacement"][drive.first]
             return self.hist(system, first)[:, 0] - self.static[first][0]
-        return self.case.motion.position(t) - self.case.motion.position(0.0)
+        return self.motion.position(t) - self.motion.position(0.0)
 
     def outputs(self, system, t, earlier: dict) -> dict:
         ds = {}

@@ -10,7 +10,7 @@ import numpy as np
 from bridgetrain.errors import ConfigError
 from bridgetrain.models import hslm, presets
 
-G_STANDARD = 9.80665  # m s-2, standard gravity used to convert wagon masses to axle loads
+from bridgetrain.models.constants import G_STANDARD  # re-exported (m s-2)
 
 
 def wagon_axles(preset: str, wagons: int) -> tuple[np.ndarray, np.ndarray]:

@@ -49,7 +49,7 @@ def read_profile_points(path) -> np.ndarray:
     """(n, 2) points [mm] of a SIMPACK-style .prw/.prr profile file (between point.begin and
     point.end; lines starting with '!' are comments)."""
     rows, inside = [], False
-    for line in open(path, encoding="utf-8", errors="replace"):
+    for number, line in enumerate(open(path, encoding="utf-8", errors="replace"), 1):
         text = line.strip()
         if text.startswith("point.begin"):
             inside = True
@@ -57,8 +57,15 @@ def read_profile_points(path) -> np.ndarray:
         if text.startswith("point.end"):
             break
         if inside and text and not text.startswith("!"):
-            rows.append([float(v) for v in text.split()[:2]])
-    return np.array(rows)
+            values = text.split()[:2]
+            try:
+                row = [float(v) for v in values]
+            except ValueError:
+                raise ValueError(f"line {number} is not two numbers: {text[:40]!r}") from None
+            if len(row) != 2:
+                raise ValueError(f"line {number} has {len(row)} column(s), two are needed")
+            rows.append(row)
+    return np.array(rows, dtype=float).reshape(-1, 2)
 
 
 def read_two_column(path) -> np.ndarray:

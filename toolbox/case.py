@@ -12,6 +12,9 @@ from bridgetrain import config as cfg
 from bridgetrain.errors import ConfigError
 
 
+MAX_STEPS = 100_000_000   # time steps of one run
+
+
 @dataclass(frozen=True)
 class Case:
     """A validated configuration (every key resolved to SI values) plus typed views of it.
@@ -29,7 +32,19 @@ class Case:
     # --- constructors ----------------------------------------------------------------
     @classmethod
     def from_dict(cls, raw: dict | None = None) -> "Case":
-        return cls(cfg.resolve(raw or {}), copy.deepcopy(raw or {}))
+        case = cls(cfg.resolve(raw or {}), copy.deepcopy(raw or {}))
+        case.check_run_length()
+        return case
+
+    def check_run_length(self) -> None:
+        """At most MAX_STEPS time steps (the solver counts them in a 32-bit integer, and every
+        output sample is kept in memory): ConfigError naming the keys otherwise."""
+        s = self.config["solver"]
+        steps = self.end_time() / s["time_step"]
+        if not np.isfinite(steps) or steps > MAX_STEPS:
+            raise ConfigError("solver.time_step", s["time_step"],
+                              f"a step that gives at most {MAX_STEPS:.0e} steps over the run "
+                              f"(solver.end_time or the crossing: {self.end_time():g} s; here {steps:.3g} steps)")
 
     @classmethod
     def default(cls) -> "Case":

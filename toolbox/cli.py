@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import sys
 from pathlib import Path
 
@@ -78,6 +79,10 @@ def main(argv=None) -> int:
     except ConfigError as exc:
         print(f"bridgetrain: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:   # the reader of our output has gone (e.g. `| head`): stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
     except KeyboardInterrupt:
         out = getattr(args, "output", None)
         where = f"; finished runs are kept in {out}: run the same command again to resume" \
@@ -97,12 +102,16 @@ def _case(args):
     from bridgetrain.case import Case
     if getattr(args, "from_file", None):
         from bridgetrain.config import merge, parse_toml_text, read_toml
-        from bridgetrain.hdf5io import open_results
+        import h5py
+
+        from bridgetrain.hdf5io import damaged_file_guard, open_results
         path, run = args.from_file
-        with open_results(path) as f:
-            if run not in f["runs"]:
-                raise ConfigError("--from", f"{path} {run}", "a run of the file: " + ", ".join(f["runs"]))
-            raw = parse_toml_text(f["runs"][run]["config"][()].decode(), f"{path}:{run}")
+        with open_results(path) as f, damaged_file_guard(path):
+            runs = f["runs"]
+            if "/" in run or run not in runs or not isinstance(runs[run], h5py.Group):
+                raise ConfigError("--from", f"{path} {run}", "a run of the file: " + ", ".join(list(runs)[:20]))
+            text = runs[run]["config"][()]
+            raw = parse_toml_text(text.decode() if isinstance(text, bytes) else str(text), f"{path}:{run}")
         if args.config:
             raw = merge(raw, read_toml(args.config))
         return Case.from_dict(raw).with_changes(_overrides(args.set)) if args.set else Case.from_dict(raw)
@@ -124,12 +133,20 @@ def _output(args, default_stem: str):
     return check_writable(args.output or f"{stem}.h5")
 
 
+def _run_output(args, default_stem: str):
+    """The output of ``run``: writable, and an existing file only if it is a results file."""
+    from bridgetrain.hdf5io import check_replaceable
+    out = _output(args, default_stem)
+    check_replaceable(out)
+    return out
+
+
 def _cmd_run(args) -> int:
     from bridgetrain.hdf5io import write_results
     from bridgetrain.simulation import run
 
     case = _case(args)
-    out = _output(args, "bridgetrain-default")
+    out = _run_output(args, "bridgetrain-default")
     progress, close = (None, None)
     if not args.quiet:
         from bridgetrain.progress import time_bar
@@ -212,9 +229,9 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_info(args) -> int:
-    from bridgetrain.hdf5io import open_results
+    from bridgetrain.hdf5io import damaged_file_guard, open_results
 
-    with open_results(args.file) as f:
+    with open_results(args.file) as f, damaged_file_guard(args.file):
         a = f.attrs
         print(f"{args.file}: {a['format']} v{a['format_version']}, bridgetrain {a['bridgetrain_version']}, "
               f"exudyn {a['exudyn_version']}, created {a['created']}, complete={bool(a.get('complete', True))}")

@@ -22,6 +22,7 @@ import numpy as np
 
 from .errors import ConfigError, closest
 from .units import parse_speed
+from bridgetrain.models.constants import G_STANDARD
 
 
 @dataclass(frozen=True)
@@ -155,7 +156,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("after_time", "float", 0.5, "s", "free vibration after the last axle has left", 0.0, 600.0),
         _k("spectral_radius", "float", 0.6, "-", "generalized-alpha spectral radius at infinite frequency", 0.0, 1.0),
         _k("output_step", "float", 0.0, "s", "sampling interval of the outputs, 0 = automatic (every step; 2 ms for freight trains)", 0.0, 10.0),
-        _k("gravity", "float", 9.81, "m s-2", "gravitational acceleration (dead load)", 0.0, 100.0),
+        _k("gravity", "float", G_STANDARD, "m s-2", "gravitational acceleration (dead load; default standard "
+           "gravity, the value that converts the wagon masses to axle loads)", 0.0, 100.0),
     ]},
 }
 
@@ -182,6 +184,8 @@ def _convert(section: str, key: Key, value):
             value_si = parse_speed(value)
         except ValueError:
             raise bad() from None
+        if not math.isfinite(value_si):
+            raise bad()
         _check_range(name, key, value_si, value)
         return value_si
     if key.kind == "int":
@@ -223,6 +227,8 @@ def read_toml(path: str | Path) -> dict:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError("config", str(p), "a readable TOML file", exc.strerror or str(exc)) from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError("config", str(p), "a TOML file in UTF-8", f"byte {exc.start} is not UTF-8") from None
     return parse_toml_text(text, str(p))
 
 
@@ -321,8 +327,16 @@ def _check_profile(track: dict) -> None:
             raise ConfigError("track.profile_x", x, "strictly ascending positions")
 
 
+PROFILE_LIMIT = 200.0   # mm, |coordinates| of a wheel or rail profile point
+FLANGE_SPAN = 5.0       # mm, least range of heights of a wheel profile (tread to flange tip ~28 mm)
+GAUGE_DEPTH = 14.0      # mm below the rail top, where the gauge is measured (EN 13848-1)
+
+
 def _check_profile_files(nl: dict) -> None:
-    """A wheel/rail profile file given where the choice asks for one, readable, >= 10 points."""
+    """A wheel/rail profile file given where the choice asks for one, readable, with its content
+    checked before any run: >= 10 finite points of two columns in a plausible range (|v| <=
+    PROFILE_LIMIT mm), a wheel with distinct s and a flange (heights spanning >= FLANGE_SPAN mm),
+    a rail with a gauge face reaching GAUGE_DEPTH mm below its top on the gauge side."""
     import os
 
     from bridgetrain.nonlinear.profiles import read_two_column
@@ -338,10 +352,25 @@ def _check_profile_files(nl: dict) -> None:
             raise ConfigError(name, path, "an existing file")
         try:
             points = read_two_column(path)
-        except OSError as e:
-            raise ConfigError(name, path, f"a readable file ({e})") from None
+        except (OSError, ValueError) as e:
+            raise ConfigError(name, path, f"a readable profile file of two numeric columns ({e})") from None
         if points.shape[0] < 10 or np.unique(points[:, 0]).size != points.shape[0]:
             raise ConfigError(name, path, "at least 10 points of two numeric columns with distinct first values")
+        if not np.all(np.isfinite(points)):
+            raise ConfigError(name, path, "finite numbers only (the file has NaN or inf)")
+        if np.abs(points).max() > PROFILE_LIMIT:
+            raise ConfigError(name, path, f"coordinates in mm within +-{PROFILE_LIMIT:g} (is the file in m?)")
+        if what == "wheel":
+            if np.ptp(points[:, 1]) < FLANGE_SPAN:
+                raise ConfigError(name, path, f"a wheel profile with a flange (heights spanning >= {FLANGE_SPAN:g} mm; "
+                                  f"this one spans {np.ptp(points[:, 1]) * 1e3:.3g} um)")
+        else:
+            from bridgetrain.nonlinear.rail_profiles import rail_profile
+            rail = rail_profile("file", nl["rail_inclination"], path)
+            gauge = rail[rail[:, 0] < -20.0]
+            if gauge.size == 0 or gauge[:, 1].max() < GAUGE_DEPTH:
+                raise ConfigError(name, path, f"a rail head with a gauge face (points at y < -20 mm reaching "
+                                  f"{GAUGE_DEPTH:g} mm below the top; y to the field side, z down)")
 
 
 def _check_driving(cfg: dict) -> None:

@@ -14,6 +14,7 @@ are flushed to the partial file as they arrive.
 """
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import os
 from pathlib import Path
@@ -90,6 +91,8 @@ class ResultsWriter:
                        finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
         for key, value in result.solver_stats.items():
             g.attrs[f"solver_{key}"] = value
+        if result.solver_messages:
+            g.attrs["solver_messages"] = "\n".join(result.solver_messages)
         g.create_dataset("config", data=result.config_toml, dtype=_STR)
         time = None
         if "time" in result.datasets:
@@ -172,6 +175,36 @@ def write_results(path, results, config_text: str, study: dict | None = None) ->
     return Path(path)
 
 
+@contextlib.contextmanager
+def damaged_file_guard(path):
+    """Reading a results file a user handed over: anything missing, mistyped or unreadable in
+    it becomes one ConfigError naming the file (exit 2), never a traceback."""
+    try:
+        yield
+    except (ConfigError, BrokenPipeError):
+        raise
+    except (KeyError, ValueError, TypeError, IndexError, AttributeError, OSError, RuntimeError,
+            UnicodeDecodeError) as exc:
+        what = str(exc).strip().splitlines()[0][:120] if str(exc).strip() else type(exc).__name__
+        raise ConfigError("file", str(path), "a complete bridgetrain results file (this one is damaged or "
+                          f"incomplete: {what})") from None
+
+
+def check_replaceable(path) -> None:
+    """An existing output file may only be replaced if it is a bridgetrain results file."""
+    p = Path(path)
+    if not p.exists():
+        return
+    try:
+        with h5py.File(p, "r") as f:
+            ours = f.attrs.get("format") == FORMAT
+    except OSError:
+        ours = False
+    if not ours:
+        raise ConfigError("-o", str(p), "a new file, or a bridgetrain results file to replace "
+                          "(this file is something else: it is left as it is)")
+
+
 def open_results(path) -> h5py.File:
     """Open a bridgetrain results file read-only; ConfigError if it is missing or not one."""
     p = Path(path)
@@ -182,8 +215,12 @@ def open_results(path) -> h5py.File:
     if f.attrs.get("format") != FORMAT:
         f.close()
         raise ConfigError("file", str(p), f"a bridgetrain results file (attribute format = {FORMAT!r})")
-    if int(f.attrs.get("format_version", 0)) > FORMAT_VERSION:
-        version = int(f.attrs["format_version"])
+    try:
+        version = int(f.attrs.get("format_version", 0))
+    except (TypeError, ValueError):
+        f.close()
+        raise ConfigError("file", str(p), "a bridgetrain results file with an integer format_version") from None
+    if version > FORMAT_VERSION:
         f.close()
         raise ConfigError("file", str(p), f"format_version <= {FORMAT_VERSION} (file has {version}; update bridgetrain)")
     return f

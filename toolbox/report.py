@@ -24,6 +24,7 @@ from __future__ import annotations
 import datetime as _dt
 import hashlib
 import json
+import logging
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,6 +34,7 @@ import numpy as np
 from bridgetrain import figures as fg
 from bridgetrain.errors import ConfigError
 
+log = logging.getLogger("bridgetrain")
 UNLOADING_REFERENCE = 0.6   # EN 14363 limit of DeltaQ/Q0 (twist test), shown for reference
 
 
@@ -225,6 +227,21 @@ def _modes(case):
     return fg.mode_shapes(compute_modes(case, 6), span_geometry(case.span).x_ref, count=4)
 
 
+def _check_outputs(pdf_path: Path, png_dir) -> None:
+    """Refuse output paths that cannot be written, before anything is drawn."""
+    if pdf_path.suffix != ".pdf" or pdf_path.is_dir():
+        raise ConfigError("-o", str(pdf_path), "a .pdf file name (not a folder)")
+    if not pdf_path.parent.is_dir() or not os.access(pdf_path.parent, os.W_OK):
+        raise ConfigError("-o", str(pdf_path), "a .pdf file name in an existing, writable folder")
+    if png_dir:
+        png = Path(png_dir)
+        if png.exists() and not png.is_dir():
+            raise ConfigError("--png", str(png), "a folder for the PNG figures (this is a file)")
+        target = png if png.exists() else png.parent
+        if not target.is_dir() or not os.access(target, os.W_OK):
+            raise ConfigError("--png", str(png), "a writable folder (or a new one in a writable folder)")
+
+
 def build_report(path, pdf_path=None, png_dir=None, deck: str = "ballasted") -> dict:
     """Write the report of results/study file ``path`` to ``pdf_path`` (default: same stem .pdf) and
     the figures as PNGs to ``png_dir`` if given. Returns {"pdf": path, "pages": n, "figures": names}."""
@@ -233,15 +250,14 @@ def build_report(path, pdf_path=None, png_dir=None, deck: str = "ballasted") -> 
     import matplotlib.pyplot as plt
     from matplotlib.backends.backend_pdf import PdfPages
 
-    from bridgetrain.hdf5io import open_results
+    from bridgetrain.hdf5io import damaged_file_guard, open_results
 
     if deck not in fg.EN1990_LIMITS:
         raise ConfigError("--deck", deck, "one of " + ", ".join(fg.EN1990_LIMITS))
     path = Path(path)
     pdf_path = Path(pdf_path) if pdf_path else path.with_suffix(".pdf")
-    if pdf_path.suffix != ".pdf" or not pdf_path.parent.is_dir():
-        raise ConfigError("-o", str(pdf_path), "a .pdf file name in an existing folder")
-    with open_results(path) as f:
+    _check_outputs(pdf_path, png_dir)
+    with open_results(path) as f, damaged_file_guard(path):
         try:
             f["summary/run"], f["runs"], f["config"]
         except KeyError:
@@ -265,7 +281,12 @@ def build_report(path, pdf_path=None, png_dir=None, deck: str = "ballasted") -> 
                 plt.close(table)
                 pages = 2
                 for k, (name, make) in enumerate(figures, 1):
-                    fig, _ = make()
+                    try:
+                        fig, _ = make()
+                    except (KeyError, ValueError, IndexError, TypeError) as exc:   # its data is missing or damaged
+                        log.warning("report: figure %s left out (%s: %s)", name, type(exc).__name__, exc)
+                        plt.close("all")
+                        continue
                     pdf.savefig(fig, bbox_inches="tight")
                     if png_dir:
                         fig.savefig(Path(png_dir) / f"{k:02d}_{name}.png", bbox_inches="tight", dpi=150)

@@ -38,6 +38,7 @@ class Result:
     datasets: dict = field(default_factory=dict)
     summary: dict = field(default_factory=dict)
     solver_stats: dict = field(default_factory=dict)  # steps, newton_iterations, jacobian_updates, ...
+    solver_messages: list = field(default_factory=list)  # what the solver printed (kept here, never shown)
 
     def __getitem__(self, path: str) -> np.ndarray:
         return self.datasets[path].data

@@ -20,6 +20,7 @@ import os
 import time
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from bridgetrain.case import Case
 from bridgetrain.errors import ConfigError
@@ -59,6 +60,44 @@ def execute(spec: tuple):
         return run(case, name=run_spec.name, progress=callback)
     finally:
         close()
+
+
+class StudyLock:
+    """One writer per study file: an exclusive OS lock (flock) on ``FILE.lock``, held while the
+    study runs and released by the OS when the process ends, however it ends. A second process
+    gets a ConfigError naming the file and the holder's PID."""
+
+    def __init__(self, path):
+        self.path = Path(str(path) + ".lock")
+        self.handle = None
+
+    def __enter__(self):
+        import fcntl
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        handle = open(self.path, "a+")
+        try:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.seek(0)
+            holder = handle.read().strip() or "?"
+            handle.close()
+            raise ConfigError("-o", str(self.path)[:-5], f"a study file no other process is writing (process "
+                              f"{holder} holds {self.path.name}: wait for it to finish or stop it)") from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(str(os.getpid()))
+        handle.flush()
+        self.handle = handle
+        return self
+
+    def __exit__(self, *exc):
+        try:
+            self.path.unlink()
+        except OSError:
+            pass
+        self.handle.close()
+        return False
 
 
 class InlineExecutor(Executor):
@@ -102,9 +141,16 @@ def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], pa
     names = [s.name for s in specs]
     if len(set(names)) != len(names):
         raise ValueError("run names must be unique")
-    for s in specs:  # validate every run before the first starts
-        base.with_changes(s.changes)
-    store = StudyStore(path, study, parameters, base.toml, names, {s.name: s.label for s in specs})
+    # validate every run before the first starts; its resolved configuration as the worker makes it
+    base_text = base.toml
+    planned = {s.name: Case.from_toml_text(base_text).with_changes(s.changes).toml for s in specs}
+    with StudyLock(path):
+        return _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post)
+
+
+def _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post) -> dict:
+    names = [s.name for s in specs]
+    store = StudyStore(path, study, parameters, base.toml, names, {s.name: s.label for s in specs}, planned)
     done = store.finished()
     todo = [s for s in specs if s.name not in done]
     if done:

@@ -107,10 +107,13 @@ def run(case: Case, name: str = "run", progress=None) -> Result:
     """
     start = _time.perf_counter()
     result = Result(name=name, config_toml=case.toml, speed=case.speed)
+    simulation = Simulation(case, progress)
     try:
-        Simulation(case, progress).run(result)
+        simulation.run(result)
     except SolverError as exc:
         result.status, result.message, result.time_reached = "failed", str(exc), exc.time_reached
+    finally:
+        result.solver_messages = list(simulation.system.messages)
     result.wall_time = _time.perf_counter() - start
     return result
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import os
 import shutil
 from pathlib import Path
@@ -32,13 +33,18 @@ from bridgetrain.errors import ConfigError
 from bridgetrain.hdf5io import FORMAT, write_series, summary_units, write_header, write_results, write_summary
 
 _STR = h5py.string_dtype()
+log = logging.getLogger("bridgetrain")
 
 
 class StudyStore:
     """The study file at ``path`` for runs named in ``order`` with labels."""
 
-    def __init__(self, path, study: str, parameters: dict, config_text: str, order: list[str], labels: dict):
+    def __init__(self, path, study: str, parameters: dict, config_text: str, order: list[str], labels: dict,
+                 planned: dict | None = None):
+        """``planned``: {run name: its resolved configuration (TOML)}; a run file left in the run
+        folder is reused only when its stored configuration is the planned one."""
         self.path = Path(path)
+        self.planned = dict(planned or {})
         self.runs_dir = self.path.with_name(self.path.name + ".runs")
         self.study, self.parameters, self.config_text = study, parameters, config_text
         self.order, self.labels = list(order), dict(labels)
@@ -68,7 +74,29 @@ class StudyStore:
                 return set(f["runs"].keys())
         if not self.runs_dir.is_dir():
             return set()
-        return {p.stem for p in self.runs_dir.glob("*.h5")} & set(self.order)
+        done = set()
+        for p in self.runs_dir.glob("*.h5"):
+            if p.stem not in self.order:
+                continue
+            if self._matches_plan(p):
+                done.add(p.stem)
+            else:
+                log.warning("%s: run file %s is from other parameters (its configuration differs from the "
+                            "planned one): it is run again", self.path, p.name)
+                p.unlink()
+        return done
+
+    def _matches_plan(self, run_file: Path) -> bool:
+        """A finished run file that holds the planned configuration of its run."""
+        if run_file.stem not in self.planned:
+            return not self.planned      # no plan given (the store used directly): the name decides
+        try:
+            with h5py.File(run_file, "r") as f:
+                text = f["runs"][run_file.stem]["config"][()]
+        except (OSError, KeyError, ValueError, TypeError):
+            return False
+        text = text.decode() if isinstance(text, bytes) else str(text)
+        return text == self.planned[run_file.stem]
 
     # --- writing -----------------------------------------------------------------
     def add(self, result) -> None:

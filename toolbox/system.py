@@ -11,6 +11,12 @@ Newton with Jacobian reuse, no solution file (sensors are stored in memory).
 """
 from __future__ import annotations
 
+import contextlib
+import io
+import logging
+import os
+import sys
+import tempfile
 from dataclasses import dataclass
 
 import exudyn as exu
@@ -32,6 +38,42 @@ class _Variables(dict):
 
 
 _VAR = _Variables()
+log = logging.getLogger("bridgetrain.system")
+
+
+@contextlib.contextmanager
+def _captured_output():
+    """Capture what Exudyn prints while solving (its C++ banners and warnings reach stdout
+    through Python's print or the C runtime): nothing reaches the user's terminal; the lines are
+    kept (yielded list, filled on exit) and logged at DEBUG level."""
+    lines: list[str] = []
+    python_out = io.StringIO()
+    saved_stdout = sys.stdout
+    try:
+        saved_stdout.flush()
+    except (OSError, ValueError):
+        pass
+    try:
+        fd = saved_stdout.fileno()
+    except (OSError, ValueError, AttributeError):
+        fd = None
+    saved_fd = os.dup(fd) if fd is not None else None
+    with tempfile.TemporaryFile() as tmp:
+        if saved_fd is not None:
+            os.dup2(tmp.fileno(), fd)
+        sys.stdout = python_out
+        try:
+            yield lines
+        finally:
+            sys.stdout = saved_stdout
+            if saved_fd is not None:
+                os.dup2(saved_fd, fd)
+                os.close(saved_fd)
+            tmp.seek(0)
+            text = tmp.read().decode(errors="replace") + python_out.getvalue()
+            lines.extend(line.strip() for line in text.splitlines() if line.strip() and set(line.strip()) != {"*"})
+            for line in lines:
+                log.debug("exudyn: %s", line)
 _POSITION = {None: "localPosition", 0: "localPosition0", 1: "localPosition1"}
 
 
@@ -67,6 +109,8 @@ class System:
         self._container = exu.SystemContainer()
         self.mbs = self._container.AddSystem()
         self._retargeted = False
+        self._interrupted = False
+        self.messages: list[str] = []   # what Exudyn printed while solving (kept, never shown)
 
     # --- building --------------------------------------------------------------------
     def add_ground(self) -> int:
@@ -342,6 +386,8 @@ class System:
     def set_pre_step(self, function) -> None:
         """Call ``function(t)`` at the start of every step (t = end-of-step time [s])."""
         def pre_step(_mbs, t):
+            if self._interrupted:         # Ctrl-C during the run: stop at this step (solve_dynamic raises)
+                return False
             function(t)
             return True
         self.mbs.SetPreStepUserFunction(pre_step)
@@ -355,7 +401,10 @@ class System:
         message = ""
         for tolerance in (1e-7, 1e-5):
             try:
-                if self.mbs.SolveStatic(static_settings(tolerance), updateInitialValues=True):
+                with _captured_output() as printed:
+                    ok = self.mbs.SolveStatic(static_settings(tolerance), updateInitialValues=True)
+                self.messages += printed
+                if ok:
                     return
             except Exception as exc:  # Exudyn raises its own SolverError from C++
                 message = f": {exc}"
@@ -364,10 +413,20 @@ class System:
     def solve_dynamic(self, end_time: float, time_step: float, spectral_radius: float, output_step: float = 0.0) -> None:
         """Fixed-step generalized-alpha run; raise SolverError with the time reached if it fails."""
         settings = dynamic_settings(end_time, time_step, spectral_radius, output_step)
+        printed: list[str] = []
+        previous = _catch_interrupt(self)
         try:
-            ok = self.mbs.SolveDynamic(settings)
+            with _captured_output() as printed:
+                ok = self.mbs.SolveDynamic(settings)
         except Exception as exc:  # Exudyn raises plain exceptions from C++
+            if self._interrupted:
+                raise KeyboardInterrupt from None
             raise SolverError(f"dynamic solver failed: {exc}", self.time()) from None
+        finally:
+            self.messages += printed
+            _restore_interrupt(previous)
+        if self._interrupted:
+            raise KeyboardInterrupt
         if not ok:
             raise SolverError("dynamic solver did not converge", self.time())
 
@@ -381,6 +440,25 @@ class System:
                 "jacobian_updates": int(it.newtonJacobiCount),
                 "discontinuous_iterations": int(it.discontinuousIterationsCount)}
 
+    def linear_static(self, loads: np.ndarray) -> np.ndarray:
+        """Displacements (n_ode2, m) from the reference configuration under the load columns
+        ``loads`` (n_ode2, m) (generalised forces on the ODE2 coordinates), for the system
+        linearised there with its constraints projected out: u = N^T K_r^-1 N f. One
+        factorisation for every column (the influence line of a span: 3 N unit loads)."""
+        from scipy.linalg import LinAlgError, cho_factor, cho_solve, lu_factor, lu_solve
+
+        with _captured_output() as printed:
+            _M, K, _D, _C, N = self.mbs.ComputeLinearizedSystem(
+                projectIntoConstraintNullspace=True, returnConstraintJacobian=True, returnConstraintNullspace=True)
+        self.messages += printed
+        K, N = np.asarray(K), np.asarray(N)
+        rhs = N @ loads if N.size else loads
+        try:
+            y = cho_solve(cho_factor(K), rhs)
+        except LinAlgError:     # not positive definite (e.g. an elastic mechanism): LU
+            y = lu_solve(lu_factor(K), rhs)
+        return N.T @ y if N.size else y
+
     def linearized_modes(self):
         """Undamped modes of the assembled system at its initial configuration.
 
@@ -389,14 +467,38 @@ class System:
         linearisation, shapes mapped back to the ODE2 coordinates."""
         from scipy.linalg import eigh
 
-        M, K, _D, _C, N = self.mbs.ComputeLinearizedSystem(
-            projectIntoConstraintNullspace=True, returnConstraintJacobian=True, returnConstraintNullspace=True)
+        with _captured_output() as printed:
+            M, K, _D, _C, N = self.mbs.ComputeLinearizedSystem(
+                projectIntoConstraintNullspace=True, returnConstraintJacobian=True, returnConstraintNullspace=True)
+        self.messages += printed
         w2, v = eigh(np.asarray(K), np.asarray(M))
         order = np.argsort(w2)
         w2, v = w2[order], v[:, order]
         N = np.asarray(N)
         shapes = N.T @ v if N.size else v
         return np.sqrt(np.abs(w2)) / (2 * np.pi), shapes
+
+
+def _catch_interrupt(system: System):
+    """While the solver runs, Ctrl-C (SIGINT) only sets a flag: the next pre-step stops the run
+    and solve_dynamic raises KeyboardInterrupt (an exception raised inside Exudyn's callback
+    would come back as a solver failure). Returns the previous handler (None off the main thread)."""
+    import signal
+
+    def interrupted(_signum, _frame):
+        system._interrupted = True
+
+    try:
+        return signal.signal(signal.SIGINT, interrupted)
+    except ValueError:      # not the main thread: leave signals alone
+        return None
+
+
+def _restore_interrupt(previous) -> None:
+    import signal
+
+    if previous is not None:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _silence(settings) -> None:

@@ -20,8 +20,8 @@ CASE = bt.Case.from_dict({"solver": {"end_time": 0.1}})
 SPECS = [RunSpec(f"r{k}", "lab", {"motion.speed": 20.0 + k}) for k in range(3)]
 
 
-def fake_result(name: str, speed: float) -> Result:
-    r = Result(name, CASE.toml, speed)
+def fake_result(name: str, speed: float, config: str | None = None) -> Result:
+    r = Result(name, config or CASE.toml, speed)
     t = np.linspace(0.0, 0.1, 5)
     r.datasets["time"] = series("time", t)
     r.datasets["bridge/midspan/displacement"] = series("bridge/midspan/displacement", np.zeros((5, 3)) - speed * 1e-5)
@@ -37,7 +37,8 @@ def test_inline_runs_are_on_disk_before_the_next_starts(tmp_path, monkeypatch):
         _, run_spec, _ = spec
         runs = tmp_path / "s.h5.runs"
         seen.append(sorted(p.stem for p in runs.glob("*.h5")) if runs.is_dir() else [])
-        return fake_result(run_spec.name, CASE.with_changes(run_spec.changes).speed)
+        case = bt.Case.from_toml_text(spec[0]).with_changes(run_spec.changes)   # as the real worker
+        return fake_result(run_spec.name, case.speed, case.toml)
 
     monkeypatch.setattr(runner, "execute", execute)
     results = run_study("t", {"p": 1}, CASE, SPECS, path, workers=1, progress=False)
@@ -55,12 +56,24 @@ def test_worker_error_is_a_failed_run_and_the_rest_go_on(tmp_path, monkeypatch):
         _, run_spec, _ = spec
         if run_spec.name == "r1":
             raise RuntimeError("worker lost")
-        return fake_result(run_spec.name, 20.0)
+        return fake_result(run_spec.name, 20.0, bt.Case.from_toml_text(spec[0]).with_changes(run_spec.changes).toml)
 
     monkeypatch.setattr(runner, "execute", execute)
     results = run_study("t", {}, CASE, SPECS, tmp_path / "f.h5", workers=1, progress=False)
     assert results["r1"].status == "failed" and "worker lost" in results["r1"].message
     assert results["r0"].ok and results["r2"].ok
+
+
+def test_a_run_file_of_other_parameters_is_not_reused(tmp_path):
+    path = tmp_path / "p.h5"
+    names = ["r0"]
+    planned = {"r0": CASE.with_changes({"motion.speed": 30.0}).toml}
+    store = StudyStore(path, "t", {}, CASE.toml, names, {}, planned)
+    store.add(fake_result("r0", 20.0, CASE.toml))            # a file from other parameters
+    assert StudyStore(path, "t", {}, CASE.toml, names, {}, planned).finished() == set()
+    assert not (tmp_path / "p.h5.runs" / "r0.h5").exists()
+    store.add(fake_result("r0", 30.0, planned["r0"]))
+    assert StudyStore(path, "t", {}, CASE.toml, names, {}, planned).finished() == {"r0"}
 
 
 def test_store_index_resume_and_refusal(tmp_path):

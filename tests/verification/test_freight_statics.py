@@ -12,7 +12,7 @@ import pytest
 
 import bridgetrain as bt
 
-G = 9.81
+from bridgetrain.models.constants import G_STANDARD as G   # the default solver.gravity
 
 
 def _static(start, wagons=1, wagon="12-132-loaded"):

@@ -3,7 +3,14 @@
 
 Tolerance 1e-9 relative (architecture issue): the same items in the same order with the same
 parameters give the same floating-point operations, so any difference beyond round-off in the
-last digits means the physics changed. Absolute floor 1e-15 for values that are 0.
+last digits means the physics changed. Absolute floors by unit, far below any physical value,
+for metrics that are round-off on a smooth track (Y/Q ~ 1e-13): 1e-9 for ratios, 1e-3 N, 1e-15 m,
+1e-12 m s-2.
+
+History: stored before the component refactor (summaries equal to 1e-9 after it, commit
+335accc); regenerated once, deliberately, when the default gravity became standard gravity
+(9.81 -> 9.80665 m s-2: multibody deck peaks -3.4e-4, as 9.80665/9.81 - 1) and the influence
+line a single factorisation (static deflections +3e-9).
 """
 from __future__ import annotations
 
@@ -21,9 +28,14 @@ def _value(v):
     return float(v) if isinstance(v, str) else v
 
 
+FLOOR = {"-": 1e-9, "N": 1e-3, "m": 1e-15, "m s-2": 1e-12}
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", list(CASES))
 def test_summary_equals_before(name):
+    from bridgetrain.catalogue import metric_unit
+
     after = summaries([name])[name]
     before = {k: _value(v) for k, v in BEFORE[name].items()}
     assert set(before) <= set(after), f"metrics lost: {set(before) - set(after)}"
@@ -32,4 +44,4 @@ def test_summary_equals_before(name):
         if math.isnan(b):
             assert math.isnan(a), (key, a)
         else:
-            assert a == pytest.approx(b, rel=1e-9, abs=1e-15), (key, a, b)
+            assert a == pytest.approx(b, rel=1e-9, abs=FLOOR.get(metric_unit(key), 1e-15)), (key, a, b)

@@ -23,7 +23,7 @@ from bridgetrain.models.vehicle import BodySpec, ConnectionSpec, VehicleSpec
 from bridgetrain.nonlinear.families import ConnectionSite, extra_elements
 from bridgetrain.system import System
 
-MU, MASS, G = 0.25, 10e3, 9.81
+MU, MASS, G = 0.25, 10e3, 9.81   # any g: set in the case below
 K_STICK = 2e7
 
 

@@ -28,7 +28,8 @@ def _run(acc=0.0, ramp=None, cv=0.0):
     end = L / 25.0 if acc == 0 else (np.sqrt(25.0 ** 2 + 2 * acc * L) - 25.0) / acc
     cfg = {"bridge": {"preset": "benchmark-vbi-25"},
            "train": {"kind": "sprung-mass", "mass": MV, "stiffness": KV, "damping": cv},
-           "motion": {"speed": 25.0, "acceleration": acc}, "solver": {"time_step": 1e-3, "end_time": end}}
+           "motion": {"speed": 25.0, "acceleration": acc}, "solver": {"time_step": 1e-3, "end_time": end,
+                                                                         "gravity": 9.81}}   # the benchmark's g
     if ramp:
         cfg["track"] = {"profile_x": ramp[0], "profile_z": ramp[1]}
     r = bt.run(bt.Case.from_dict(cfg))

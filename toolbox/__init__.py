@@ -18,4 +18,17 @@ def run(case, name: str = "run", progress=None):
     return _run(case, name=name, progress=progress)
 
 
-__all__ = ["Case", "run", "ConfigError", "ParameterError", "SolverError", "__version__"]
+def open_results(path):
+    """The whole results or study file as an xarray DataTree (extra ``bridgetrain[xarray]``)."""
+    from bridgetrain.tables import open_results as _open
+    return _open(path)
+
+
+def summary_table(path):
+    """The file's /summary/ as a pandas DataFrame, units in ``df.attrs["units"]`` (extra ``[xarray]``)."""
+    from bridgetrain.tables import summary_table as _table
+    return _table(path)
+
+
+__all__ = ["Case", "run", "open_results", "summary_table", "ConfigError", "ParameterError", "SolverError",
+           "__version__"]

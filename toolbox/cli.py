@@ -17,7 +17,9 @@ log = logging.getLogger("bridgetrain")
 
 
 def _parser() -> argparse.ArgumentParser:
+    from bridgetrain._version import __version__, solver_version
     p = argparse.ArgumentParser(prog="bridgetrain", description="Railway bridge span and train crossing simulations (Exudyn).")
+    p.add_argument("--version", action="version", version=f"bridgetrain {__version__} (Exudyn {solver_version()})")
     sub = p.add_subparsers(dest="command", required=True)
 
     def common(sp, output=True):
@@ -63,6 +65,7 @@ def _parser() -> argparse.ArgumentParser:
                     "'direct fastening' (5 m/s2)")
     sp = sub.add_parser("info", help="describe a results file")
     sp.add_argument("file")
+    sp.add_argument("--json", action="store_true", help="print JSON: versions, runs with status and every summary metric")
     sub.add_parser("keys", help="list every configuration key with unit, range and meaning")
     sp = sub.add_parser("check", help="validate a configuration and print it resolved (writes nothing)")
     common(sp, output=False)
@@ -233,6 +236,9 @@ def _cmd_info(args) -> int:
 
     with open_results(args.file) as f, damaged_file_guard(args.file):
         a = f.attrs
+        if args.json:
+            print(json.dumps(_info_json(f), indent=2))
+            return 0
         print(f"{args.file}: {a['format']} v{a['format_version']}, bridgetrain {a['bridgetrain_version']}, "
               f"exudyn {a['exudyn_version']}, created {a['created']}, complete={bool(a.get('complete', True))}")
         s = f["summary"] if "summary" in f else None
@@ -247,6 +253,30 @@ def _cmd_info(args) -> int:
                   f"{s['max_deflection'][k] * 1e3:>14.3f} {s['max_acceleration'][k]:>15.3f} "
                   f"{s['max_acceleration_en1990'][k]:>15.3f}")
     return 0
+
+
+def _info_json(f) -> dict:
+    """The file's root attributes and its summary table, JSON-ready (NaN -> null)."""
+    import math
+
+    def plain(v):
+        if isinstance(v, bytes):
+            return v.decode(errors="replace")
+        if hasattr(v, "item"):
+            v = v.item()
+        if isinstance(v, float) and not math.isfinite(v):
+            return None
+        return v
+
+    out = {"attributes": {k: plain(v) for k, v in f.attrs.items() if k != "study_parameters"}, "runs": []}
+    if "summary" in f:
+        s = f["summary"]
+        keys = [k for k in s if k != "run"]
+        units = {k: plain(s[k].attrs.get("units", "")) for k in keys}
+        for i, name in enumerate(s["run"].asstr()[()]):
+            out["runs"].append({"run": name, **{k: plain(s[k][i]) for k in keys}})
+        out["units"] = units
+    return out
 
 
 def _cmd_keys(_args) -> int:

@@ -78,7 +78,8 @@ class ResultsWriter:
         a = write_header(self.file, complete=False)
         for k, v in (study or {}).items():
             a[k] = v
-        self.file.create_dataset("config", data=config_text, dtype=_STR)
+        cfg = self.file.create_dataset("config", data=config_text, dtype=_STR)
+        cfg.attrs.update(units="", description="the file's resolved configuration (TOML)")
         self.file.create_group("runs")
         self.rows: list[dict] = []
         self.order = order
@@ -93,7 +94,8 @@ class ResultsWriter:
             g.attrs[f"solver_{key}"] = value
         if result.solver_messages:
             g.attrs["solver_messages"] = "\n".join(result.solver_messages)
-        g.create_dataset("config", data=result.config_toml, dtype=_STR)
+        cfg = g.create_dataset("config", data=result.config_toml, dtype=_STR)
+        cfg.attrs.update(units="", description="this run's resolved configuration (TOML): reruns exactly")
         time = None
         if "time" in result.datasets:
             time = write_series(g, "time", result.datasets["time"])
@@ -142,9 +144,15 @@ def write_summary(file, rows: list, labels: dict | None = None) -> None:
         columns["label"] = [labels.get(r["run"], "") for r in rows]
     for key, values in columns.items():
         s.create_dataset(key, data=values, dtype=_STR).attrs["units"] = ""
+    run = s["run"]
+    run.make_scale("run")       # the run names are the summary's dimension (xarray: a table by run)
+    for key in columns:
+        if key != "run":
+            s[key].dims[0].attach_scale(run)
     for key, unit in summary_units().items():
         ds = s.create_dataset(key, data=np.array([float(r.get(key, np.nan)) for r in rows], dtype=float))
         ds.attrs["units"] = unit
+        ds.dims[0].attach_scale(run)
 
 
 def write_series(group, path: str, series, catalogue_path: str | None = None):
@@ -160,11 +168,69 @@ def write_series(group, path: str, series, catalogue_path: str | None = None):
     ds.attrs["units"] = series.units
     if out.dims:
         ds.attrs["dims"] = list(out.dims)
+        labels = series.attrs.get("names")
+        for k, dim in enumerate(out.dims):
+            if k == 0 and dim == "time":
+                continue   # the run's time scale, attached by the writer
+            ds.dims[k].attach_scale(_dimension_scale(ds.parent, dim, ds.shape[k], labels))
     if series.description:
         ds.attrs["description"] = series.description
     for k, v in series.attrs.items():
         ds.attrs[k] = v
     return ds
+
+
+COMPONENT_LABELS = ["x", "y", "z"]
+
+
+def _dimension_scale(group, dim: str, n: int, labels=None):
+    """The dimension scale ``dim`` of length n in ``group`` (created on first use), so every
+    axis of every dataset is a named netCDF dimension (xarray / h5netcdf open the file): its
+    values are the item names when the dataset has ``names`` of that length, x/y/z for a
+    ``component`` axis, else 0..n-1."""
+    if dim in group:
+        scale = group[dim]
+        if scale.shape != (n,):
+            raise ValueError(f"dimension {dim!r} of group {group.name} has length {scale.shape} and {n}: "
+                             "give one of them another name in the output catalogue")
+        return scale
+    if dim == "component" and n == 3:
+        data, dtype = COMPONENT_LABELS, _STR
+    elif labels is not None and len(labels) == n:
+        data, dtype = [str(v) for v in labels], _STR
+    else:
+        data, dtype = np.arange(n), None
+    scale = group.create_dataset(dim, data=data, dtype=dtype)
+    scale.make_scale(dim)
+    return scale
+
+
+def reattach_dimensions(run_group) -> None:
+    """Dimension scales of a run group copied from another file: HDF5 copies the object
+    references of the attachments as they were (pointing into the source file), so they are
+    dropped and made again from each dataset's ``dims`` (the run's time, the other axes in the
+    dataset's own group)."""
+    datasets, scales = [], []
+
+    def visit(_name, obj):
+        if isinstance(obj, h5py.Dataset):
+            (scales if obj.attrs.get("CLASS") == b"DIMENSION_SCALE" else datasets).append(obj)
+
+    run_group.visititems(visit)
+    for obj in datasets + scales:
+        for key in ("DIMENSION_LIST", "REFERENCE_LIST"):
+            if key in obj.attrs:
+                del obj.attrs[key]
+    for scale in scales:
+        scale.make_scale(scale.name.rsplit("/", 1)[-1])
+    for ds in datasets:
+        dims = ds.attrs.get("dims")
+        if dims is None:
+            continue
+        for k, dim in enumerate(v.decode() if isinstance(v, bytes) else str(v) for v in dims):
+            group = run_group if dim == "time" else ds.parent
+            if dim in group:
+                ds.dims[k].attach_scale(group[dim])
 
 
 def write_results(path, results, config_text: str, study: dict | None = None) -> Path:

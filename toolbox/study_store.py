@@ -30,7 +30,7 @@ import h5py
 import numpy as np
 
 from bridgetrain.errors import ConfigError
-from bridgetrain.hdf5io import FORMAT, write_series, summary_units, write_header, write_results, write_summary
+from bridgetrain.hdf5io import FORMAT, reattach_dimensions, write_series, summary_units, write_header, write_results, write_summary
 
 _STR = h5py.string_dtype()
 log = logging.getLogger("bridgetrain")
@@ -151,12 +151,14 @@ class StudyStore:
             a["study"], a["study_parameters"] = self.study, json.dumps(self.parameters, default=str)
             a["fingerprint"] = self.fingerprint
             a["runs_planned"] = len(self.order)
-            f.create_dataset("config", data=self.config_text, dtype=_STR)
+            cfg = f.create_dataset("config", data=self.config_text, dtype=_STR)
+            cfg.attrs.update(units="", description="the study's base configuration (TOML)")
             g = f.create_group("runs")
             for name, path in runs:
                 if copy:
                     with h5py.File(path, "r") as src:
                         src.copy(src["runs"][name], g, name=name)
+                    reattach_dimensions(g[name])
                     g[name].attrs["label"] = self.labels.get(name, "")
                 else:
                     g[name] = h5py.ExternalLink(os.path.relpath(path, self.path.parent), f"/runs/{name}")

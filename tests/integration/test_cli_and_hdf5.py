@@ -151,3 +151,19 @@ def test_run_from_a_results_file_reproduces_the_run(tmp_path):
         np.testing.assert_array_equal(f["runs/run/bridge/midspan/displacement"][()], g["runs/run/bridge/midspan/displacement"][()])
         assert f["runs/run/config"][()] == g["runs/run/config"][()]
     assert main(["run", "--from", str(first), "nope", "-o", str(tmp_path / "c.h5"), "-q"]) == 2
+
+
+def test_version_and_info_json(tmp_path, short_case, capsys):
+    import json
+
+    from bridgetrain._version import __version__
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0 and __version__ in capsys.readouterr().out
+    path = tmp_path / "j.h5"
+    run(short_case).save(path)
+    assert main(["info", "--json", str(path)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["attributes"]["format"] == "bridgetrain-results"
+    assert data["runs"][0]["run"] == "run" and data["runs"][0]["max_deflection"] > 0
+    assert data["units"]["max_deflection"] == "m"

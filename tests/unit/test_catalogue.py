@@ -28,6 +28,8 @@ def _check_file(path):
     def visit(name, obj):
         if not isinstance(obj, h5py.Dataset) or not name.startswith("runs/") or name.endswith("/config"):
             return
+        if obj.attrs.get("CLASS") == b"DIMENSION_SCALE" and not name.endswith("/time"):
+            return      # the named axes (component, segment, bearing, ...): hdf5io._dimension_scale
         rel = name.split("/", 2)[2]
         out = catalogue.lookup(rel)
         assert obj.attrs["units"] == out.unit, rel

@@ -27,7 +27,7 @@ declare("Span", "bridge/segments/rotation", "rad", ("time", "segment", "componen
 declare("Span", "bridge/segments/x", "m", ("segment",), "x of the segment reference points")
 declare("Bearings", "bridge/supports/force", "N", ("time", "bearing", "component"),
         "bearing force on the span, global x,y,z, train-induced (dead-load reaction subtracted); attr names")
-declare("Bearings", "bridge/supports/friction_force", "N", ("time", "bearing"),
+declare("Bearings", "bridge/supports/friction_force", "N", ("time", "sliding_bearing"),
         "friction force on the span along x in the free-end bearings (sticking from the dead-load state); attr names")
 declare("Bearings", "bridge/supports/longitudinal_force", "N", ("time",),
         "sum of the longitudinal (x) forces of all bearings on the span, train-induced (fixed bearing + free-end friction)")

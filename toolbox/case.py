@@ -48,13 +48,15 @@ class Case:
 
     @classmethod
     def default(cls) -> "Case":
-        """The built-in default case: 10 loaded 12-132 gondolas at 80 km/h on the 33.6 m span."""
-        return cls.from_dict({})
+        """The built-in default case (models/data/cases/default.toml): ten loaded 12-132
+        gondolas as rigid-body vehicles with every nonlinear element, 80 km/h, 33.6 m span."""
+        return cls.from_dict(default_case_raw())
 
     @classmethod
     def from_toml(cls, path: str | Path | None = None, overrides: list[str] | dict | None = None) -> "Case":
-        """Read a TOML file (None = the default case) and apply ``section.key=value`` overrides."""
-        raw = cfg.read_toml(path) if path is not None else {}
+        """Read a TOML file (None = the built-in default case) and apply ``section.key=value``
+        overrides. A file starts from the schema defaults, not from the default case."""
+        raw = cfg.read_toml(path) if path is not None else default_case_raw()
         return cls.from_dict(cfg.merge(raw, _overrides_to_dict(overrides)))
 
     @classmethod
@@ -114,6 +116,14 @@ class Case:
         if not np.isfinite(t_exit):  # the train stops on or before the span
             t_exit = self.motion.stop_time
         return float(t_exit + s["after_time"])
+
+
+def default_case_raw() -> dict:
+    """The built-in default case as written (models/data/cases/default.toml)."""
+    from importlib import resources
+
+    text = resources.files("bridgetrain.models").joinpath("data", "cases", "default.toml").read_text(encoding="utf-8")
+    return cfg.parse_toml_text(text, "built-in default case")
 
 
 def _overrides_to_dict(overrides) -> dict:

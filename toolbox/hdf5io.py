@@ -202,6 +202,9 @@ def _dimension_scale(group, dim: str, n: int, labels=None):
         data, dtype = np.arange(n), None
     scale = group.create_dataset(dim, data=data, dtype=dtype)
     scale.make_scale(dim)
+    scale.attrs["units"] = ""
+    scale.attrs["description"] = f"the {dim} axis: " + ("x, y, z (global)" if dim == "component" else
+                                                        "names" if dtype is not None else "index 0..n-1")
     return scale
 
 

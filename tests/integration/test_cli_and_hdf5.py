@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -11,6 +12,8 @@ import pytest
 
 import bridgetrain as bt
 from bridgetrain.cli import main
+
+MOVING_FORCES = str(Path(__file__).resolve().parents[1] / "data" / "moving_forces.toml")  # the fast linear case
 from bridgetrain.hdf5io import ResultsWriter, open_results, write_results
 from bridgetrain.simulation import run
 
@@ -144,7 +147,8 @@ def test_interrupted_writer_keeps_finished_runs(tmp_path, short_case):
 
 def test_run_from_a_results_file_reproduces_the_run(tmp_path):
     first = tmp_path / "a.h5"
-    assert main(["run", "--set", "solver.end_time=0.5", "--set", 'motion.speed="70 km/h"', "-o", str(first), "-q"]) == 0
+    assert main(["run", MOVING_FORCES, "--set", "solver.end_time=0.5", "--set", 'motion.speed="70 km/h"', "-o", str(first),
+                 "-q"]) == 0
     again = tmp_path / "b.h5"
     assert main(["run", "--from", str(first), "run", "-o", str(again), "-q"]) == 0
     with h5py.File(first) as f, h5py.File(again) as g:

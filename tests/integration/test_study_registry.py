@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 import h5py
 import pytest
@@ -16,6 +17,7 @@ from bridgetrain import studies
 from bridgetrain.cli import main
 from bridgetrain.errors import ConfigError
 
+FAST = str(Path(__file__).resolve().parents[1] / "data" / "moving_forces.toml")   # CONFIG follows the study name
 SHORT = ["--set", "solver.end_time=0.2"]
 
 
@@ -74,13 +76,13 @@ def test_a_third_party_study_through_the_entry_point_group(tmp_path):
     helptext = subprocess.run(cli + ["study", "--help"], env=env, capture_output=True, text=True, check=True).stdout
     assert "demo" in helptext and "--factor" in helptext
     out = tmp_path / "demo.h5"
-    done = subprocess.run(cli + ["study", "demo", "--factor", "1.5", "-o", str(out), "-q", "--workers", "1", *SHORT],
+    done = subprocess.run(cli + ["study", "demo", FAST, "--factor", "1.5", "-o", str(out), "-q", "--workers", "1", *SHORT],
                           env=env, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     with h5py.File(out, "r") as f:
         assert f["study/demo/factor"][()] == 1.5 and f["study/demo/factor"].attrs["units"] == "-"
         assert f["runs/demo_run"].attrs["speed"] == pytest.approx(30.0)
-    refused = subprocess.run(cli + ["study", "demo", "--positions", "1", "-o", str(tmp_path / "n.h5"), *SHORT],
+    refused = subprocess.run(cli + ["study", "demo", FAST, "--positions", "1", "-o", str(tmp_path / "n.h5"), *SHORT],
                              env=env, capture_output=True, text=True)
     assert refused.returncode == 2 and "Traceback" not in refused.stderr
 

@@ -11,6 +11,7 @@ import h5py
 import numpy as np
 
 CLI = [sys.executable, "-m", "bridgetrain.cli"]
+MOVING_FORCES = str(Path(__file__).resolve().parents[1] / "data" / "moving_forces.toml")  # the fast linear case
 
 
 def cli(*args, cwd=None, timeout=300, env=None):

@@ -16,7 +16,7 @@ import h5py
 import numpy as np
 import pytest
 
-from tests.robustness.helpers import CLI, assert_clean_refusal, cli, damage, files_in, small_results
+from tests.robustness.helpers import CLI, MOVING_FORCES, assert_clean_refusal, cli, damage, files_in, small_results
 
 DAMAGES = ["only-format", "format-version-text", "no-summary-column", "no-run-dataset", "no-run-group",
            "no-run-config", "no-root-attribute", "speed-as-strings", "study-parameters-bytes", "no-config"]
@@ -204,7 +204,7 @@ def test_ctrl_c_during_run_leaves_the_old_file(tmp_path, good):
 # 10 -- many segments: the influence line stays cheap and silent -------------------------------------
 def test_many_segments_no_banner_and_gentle_cost(tmp_path):
     start = time.perf_counter()
-    code, out, err = cli("run", "--set", "bridge.segments=150", "--set", "solver.end_time=0.05", "-o", tmp_path / "s.h5",
+    code, out, err = cli("run", MOVING_FORCES, "--set", "bridge.segments=150", "--set", "solver.end_time=0.05", "-o", tmp_path / "s.h5",
                          cwd=tmp_path)
     wall = time.perf_counter() - start
     assert code == 0, err
@@ -221,7 +221,8 @@ def test_too_many_steps_is_bad_input(tmp_path):
 # 12 -- TeX in a name ----------------------------------------------------------------------------------
 def test_tex_in_a_name_is_printed_as_text(tmp_path):
     out_h5 = tmp_path / "t.h5"
-    code, out, err = cli("run", "-q", "--set", "solver.end_time=0.2", "--set", r'train.name="$\frac{$"', "-o", out_h5)
+    code, out, err = cli("run", MOVING_FORCES, "-q", "--set", "solver.end_time=0.2", "--set", r'train.name="$\frac{$"',
+                         "-o", out_h5)
     assert code == 0, err
     code, out, err = cli("report", out_h5, "-o", tmp_path / "t.pdf")
     assert code == 0 and "Traceback" not in err, err
@@ -240,7 +241,7 @@ def test_info_into_a_closed_pipe(good):
 # 2 -- one writer per study file ----------------------------------------------------------------------
 def test_second_process_on_a_study_file_is_refused(tmp_path):
     out = tmp_path / "s.h5"
-    args = ["study", "resonance", "--speeds", "40:60:10", "--variants", "linear", "--workers", "1", "-q",
+    args = ["study", "resonance", MOVING_FORCES, "--speeds", "40:120:10", "--variants", "linear", "--workers", "1", "-q",
             "--set", "solver.end_time=1.0", "-o", str(out)]
     first = subprocess.Popen([*CLI, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     lock = Path(str(out) + ".lock")
@@ -253,12 +254,12 @@ def test_second_process_on_a_study_file_is_refused(tmp_path):
     first.communicate(timeout=300)
     assert first.returncode == 0
     with h5py.File(out, "r") as f:
-        assert f.attrs["complete"] and len(f["runs"]) == 3
+        assert f.attrs["complete"] and len(f["runs"]) == 9
 
 
 def test_a_killed_holder_releases_the_lock(tmp_path):
     out = tmp_path / "s.h5"
-    args = ["study", "resonance", "--speeds", "40:50:10", "--variants", "linear", "--workers", "1", "-q",
+    args = ["study", "resonance", MOVING_FORCES, "--speeds", "40:50:10", "--variants", "linear", "--workers", "1", "-q",
             "--set", "solver.end_time=1.0", "-o", str(out)]
     first = subprocess.Popen([*CLI, *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     lock = Path(str(out) + ".lock")
@@ -274,7 +275,8 @@ def test_a_killed_holder_releases_the_lock(tmp_path):
 # 3 -- stale run files ------------------------------------------------------------------------------------
 def test_stale_run_files_of_other_parameters_are_run_again(tmp_path):
     out = tmp_path / "s.h5"
-    common = ["study", "resonance", "--speeds", "40:50:10", "--variants", "linear", "--workers", "1", "-q", "-o", str(out)]
+    common = ["study", "resonance", MOVING_FORCES, "--speeds", "40:50:10", "--variants", "linear", "--workers", "1", "-q",
+              "-o", str(out)]
     assert cli(*common, "--set", "solver.end_time=0.5", "--set", "bridge.damping_ratio=0.02")[0] == 0
     # keep the run files of that study as if its index had been lost, then plan other parameters
     runs = Path(str(out) + ".runs")

@@ -15,15 +15,15 @@ from pathlib import Path
 import h5py
 import pytest
 
-from tests.robustness.helpers import CLI
+from tests.robustness.helpers import CLI, MOVING_FORCES
 
 SPEEDS = ["--speeds", "40:90:10"]        # six runs
 LONG = ["--set", "solver.end_time=2.0", "-q"]
 COMMANDS = {
-    "sweep-1": ["sweep", *SPEEDS, "--workers", "1", *LONG],
-    "sweep-2": ["sweep", *SPEEDS, "--workers", "2", *LONG],
-    "study-1": ["study", "resonance", *SPEEDS, "--variants", "linear", "--workers", "1", *LONG],
-    "study-2": ["study", "resonance", *SPEEDS, "--variants", "linear", "--workers", "2", *LONG],
+    "sweep-1": ["sweep", MOVING_FORCES, *SPEEDS, "--workers", "1", *LONG],
+    "sweep-2": ["sweep", MOVING_FORCES, *SPEEDS, "--workers", "2", *LONG],
+    "study-1": ["study", "resonance", MOVING_FORCES, *SPEEDS, "--variants", "linear", "--workers", "1", *LONG],
+    "study-2": ["study", "resonance", MOVING_FORCES, *SPEEDS, "--variants", "linear", "--workers", "2", *LONG],
 }
 
 

@@ -154,9 +154,13 @@ def _cmd_run(args) -> int:
     if not args.quiet:
         from bridgetrain.progress import time_bar
         progress, close = time_bar(case.end_time())
-    result = run(case, name="run", progress=progress)
-    if close:
-        close()
+    from bridgetrain import interrupt
+    try:
+        with interrupt.deferred():        # Ctrl-C stops the run at its next step: nothing is written
+            result = run(case, name="run", progress=progress)
+    finally:
+        if close:
+            close()
     write_results(out, [result], case.toml)
     if result.ok:
         s = result.summary
@@ -183,6 +187,7 @@ def _cmd_study(args) -> int:
         options[option.name] = option.parse(text)
     case = _case(args)
     out = _output(args, f"bridgetrain-{args.name}")
+    args.output = str(out)      # named in the resume hint on Ctrl-C
     results = studies.run(args.name, case, out, options, workers=args.workers, scheduler=args.scheduler,
                           progress=not args.quiet)
     failed = [r for r in results.values() if not r.ok]
@@ -219,6 +224,7 @@ def _cmd_sweep(args) -> int:
     case = _case(args)
     speeds = parse_speeds_kmh(args.speeds)
     out = _output(args, "bridgetrain-sweep")
+    args.output = str(out)      # named in the resume hint on Ctrl-C
     results = sweep(case, speeds, out, workers=args.workers, progress=not args.quiet, scheduler=args.scheduler)
     failed = [r for r in results if not r.ok]
     for r in results:

@@ -131,7 +131,8 @@ def make_executor(workers: int | None, scheduler: str | None):
     if workers is not None and workers < 1:
         raise ConfigError("--workers", workers, "an integer >= 1")
     n = workers or os.cpu_count() or 1
-    executor = InlineExecutor() if n == 1 else ProcessPoolExecutor(max_workers=n)
+    from bridgetrain.interrupt import ignore_in_workers
+    executor = InlineExecutor() if n == 1 else ProcessPoolExecutor(max_workers=n, initializer=ignore_in_workers)
     return executor, lambda: executor.shutdown(cancel_futures=True)
 
 
@@ -144,11 +145,18 @@ def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], pa
     # validate every run before the first starts; its resolved configuration as the worker makes it
     base_text = base.toml
     planned = {s.name: Case.from_toml_text(base_text).with_changes(s.changes).toml for s in specs}
-    with StudyLock(path):
-        return _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post)
+    from bridgetrain import interrupt
+
+    with StudyLock(path), interrupt.deferred(finish_run_in_flight=True):
+        results = _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post)
+        if interrupt.stop_after_run():
+            raise KeyboardInterrupt   # the finished runs are stored: the CLI says how to resume
+        return results
 
 
 def _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post) -> dict:
+    from bridgetrain import interrupt
+
     names = [s.name for s in specs]
     store = StudyStore(path, study, parameters, base.toml, names, {s.name: s.label for s in specs}, planned)
     done = store.finished()
@@ -164,11 +172,12 @@ def _run_locked(study, parameters, base, specs, path, planned, executor, workers
     results = {}
     try:
         show = True if (progress and inline) else (watcher.queue if watcher else False)
-        if inline:   # one run at a time, each on disk before the next starts
-            finished = ((s, _outcome(lambda s=s: execute((base.toml, s, show)))) for s in todo)
+        if inline:   # one run at a time, each on disk before the next starts; Ctrl-C: none after
+            finished = ((s, _outcome(lambda s=s: execute((base.toml, s, show))))
+                        for s in todo if not interrupt.stop_after_run())
         else:
             futures = {executor.submit(execute, (base.toml, s, show)): s for s in todo}
-            finished = ((futures[fut], _outcome(fut.result)) for fut in as_completed(futures))
+            finished = ((futures[fut], _outcome(fut.result)) for fut in as_completed(futures) if not fut.cancelled())
         for s, (res, exc) in finished:
             if exc is not None:  # a worker died or raised outside the simulation
                 res = _failed(base, s, exc)
@@ -179,6 +188,9 @@ def _run_locked(study, parameters, base, specs, path, planned, executor, workers
             if watcher:
                 watcher.done(res.name)
             bar.update(1)
+            if interrupt.stop_after_run() and not inline:   # Ctrl-C: the runs in flight finish, no new ones
+                for fut in futures:
+                    fut.cancel()
     finally:
         if watcher:
             watcher.stop()

@@ -385,8 +385,11 @@ class System:
 
     def set_pre_step(self, function) -> None:
         """Call ``function(t)`` at the start of every step (t = end-of-step time [s])."""
+        from bridgetrain import interrupt
+
         def pre_step(_mbs, t):
-            if self._interrupted:         # Ctrl-C during the run: stop at this step (solve_dynamic raises)
+            if interrupt.stop_now():      # Ctrl-C: stop at this step (solve_dynamic raises KeyboardInterrupt)
+                self._interrupted = True
                 return False
             function(t)
             return True
@@ -412,9 +415,12 @@ class System:
 
     def solve_dynamic(self, end_time: float, time_step: float, spectral_radius: float, output_step: float = 0.0) -> None:
         """Fixed-step generalized-alpha run; raise SolverError with the time reached if it fails."""
+        from bridgetrain import interrupt
+
+        if interrupt.stop_now():
+            raise KeyboardInterrupt
         settings = dynamic_settings(end_time, time_step, spectral_radius, output_step)
         printed: list[str] = []
-        previous = _catch_interrupt(self)
         try:
             with _captured_output() as printed:
                 ok = self.mbs.SolveDynamic(settings)
@@ -424,7 +430,6 @@ class System:
             raise SolverError(f"dynamic solver failed: {exc}", self.time()) from None
         finally:
             self.messages += printed
-            _restore_interrupt(previous)
         if self._interrupted:
             raise KeyboardInterrupt
         if not ok:
@@ -477,28 +482,6 @@ class System:
         N = np.asarray(N)
         shapes = N.T @ v if N.size else v
         return np.sqrt(np.abs(w2)) / (2 * np.pi), shapes
-
-
-def _catch_interrupt(system: System):
-    """While the solver runs, Ctrl-C (SIGINT) only sets a flag: the next pre-step stops the run
-    and solve_dynamic raises KeyboardInterrupt (an exception raised inside Exudyn's callback
-    would come back as a solver failure). Returns the previous handler (None off the main thread)."""
-    import signal
-
-    def interrupted(_signum, _frame):
-        system._interrupted = True
-
-    try:
-        return signal.signal(signal.SIGINT, interrupted)
-    except ValueError:      # not the main thread: leave signals alone
-        return None
-
-
-def _restore_interrupt(previous) -> None:
-    import signal
-
-    if previous is not None:
-        signal.signal(signal.SIGINT, previous)
 
 
 def _silence(settings) -> None:

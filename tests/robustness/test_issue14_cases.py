@@ -295,3 +295,30 @@ def test_stale_run_files_of_other_parameters_are_run_again(tmp_path):
     with h5py.File(out, "r") as f:
         for name in f["runs"]:
             assert "damping_ratio = 0.005" in f["runs"][name]["config"][()].decode()
+
+
+# 1 -- Ctrl-C during an in-process study ---------------------------------------------------------------
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_ctrl_c_during_a_study_keeps_the_finished_runs_and_says_how_to_resume(tmp_path, workers):
+    """The first Ctrl-C lets the runs in flight finish and starts no new one (exit 130, the
+    resume hint); the same command then completes the study."""
+    out = tmp_path / "s.h5"
+    args = [*CLI, "study", "resonance", MOVING_FORCES, "--speeds", "40:120:10", "--variants", "linear",
+            "--workers", workers, "-q", "--set", "solver.end_time=1.5", "-o", str(out)]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    runs = tmp_path / "s.h5.runs"
+    deadline = time.time() + 120
+    while time.time() < deadline and not (runs.is_dir() and any(runs.glob("*.h5"))):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "resume" in err
+    finished = {p.stem for p in runs.glob("*.h5")}
+    assert 1 <= len(finished) < 9
+    with h5py.File(out, "r") as f:
+        assert set(f["runs"]) == finished and not f.attrs["complete"]
+    code, sout, serr = cli(*args[len(CLI):])
+    assert code == 0, serr
+    with h5py.File(out, "r") as f:
+        assert f.attrs["complete"] and len(f["runs"]) == 9

@@ -1,19 +1,6 @@
-"""Force-driven longitudinal dynamics of a multibody train (``motion.driving = "forces"``).
-
-The driving constraints hold the train in x for the static solution only; then every body is
-free in x and the train moves under
-- brake forces per axle (models/brakes.py): -B on the wheelset at its wheel-rail contact point
-  (rail level, so the load transfer between axles and bogies is in the pitch of the bodies) and
-  +B on the rail at that point, i.e. on the span segment under the axle (then into the bearings).
-  This is the longitudinal creep force of a braked wheel rolling without sliding with the
-  wheelset's spin inertia neglected (the spin is not a coordinate, models/wagon.py); the ratio
-  B / (mu Q) is recorded as ``train/brakes/adhesion_use`` (> 1: the wheel would slide);
-- a tractive force at the head (on the first wagon's car body, at its centre of gravity; the
-  locomotive's own mass and axles are not modelled).
-Couplers (with slack and draft gear when ``clearances`` is on) carry the forces along the train.
-All these forces are lagged by one step (explicit, like the other per-step loads): they depend
-on time and speed only, never on the Newton iterate.
-"""
+"""Brakes and traction of a force-driven train from a resolved configuration, and the rigid-train
+estimate of its motion that sizes the run (``motion.driving = "forces"``); the component that
+applies them in a run is toolbox/components/drive.py (its docstring has the model)."""
 from __future__ import annotations
 
 import numpy as np

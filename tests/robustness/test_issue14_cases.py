@@ -239,33 +239,32 @@ def test_info_into_a_closed_pipe(good):
 
 
 # 2 -- one writer per study file ----------------------------------------------------------------------
-def test_second_process_on_a_study_file_is_refused(tmp_path):
-    out = tmp_path / "s.h5"
-    args = ["study", "resonance", MOVING_FORCES, "--speeds", "40:120:10", "--variants", "linear", "--workers", "1", "-q",
-            "--set", "solver.end_time=1.0", "-o", str(out)]
-    first = subprocess.Popen([*CLI, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    lock = Path(str(out) + ".lock")
-    deadline = time.time() + 60
-    while time.time() < deadline and not lock.exists():
-        time.sleep(0.05)
-    time.sleep(0.5)
-    code, sout, err = cli(*args)
-    assert_clean_refusal(code, sout, err, str(out), str(first.pid))
-    first.communicate(timeout=300)
-    assert first.returncode == 0
-    with h5py.File(out, "r") as f:
-        assert f.attrs["complete"] and len(f["runs"]) == 9
-
-
-def test_a_killed_holder_releases_the_lock(tmp_path):
-    out = tmp_path / "s.h5"
-    args = ["study", "resonance", MOVING_FORCES, "--speeds", "40:50:10", "--variants", "linear", "--workers", "1", "-q",
+def _study_holding_its_lock(out, speeds):
+    """(args, process) of a study started on ``out``, once it holds the file's lock."""
+    args = ["study", "resonance", MOVING_FORCES, "--speeds", speeds, "--variants", "linear", "--workers", "1", "-q",
             "--set", "solver.end_time=1.0", "-o", str(out)]
     first = subprocess.Popen([*CLI, *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     lock = Path(str(out) + ".lock")
     deadline = time.time() + 60
     while time.time() < deadline and not lock.exists():
         time.sleep(0.05)
+    return args, first
+
+
+def test_second_process_on_a_study_file_is_refused(tmp_path):
+    out = tmp_path / "s.h5"
+    args, first = _study_holding_its_lock(out, "40:120:10")
+    time.sleep(0.5)
+    code, sout, err = cli(*args)
+    assert_clean_refusal(code, sout, err, str(out), str(first.pid))
+    assert first.wait(timeout=300) == 0
+    with h5py.File(out, "r") as f:
+        assert f.attrs["complete"] and len(f["runs"]) == 9
+
+
+def test_a_killed_holder_releases_the_lock(tmp_path):
+    out = tmp_path / "s.h5"
+    args, first = _study_holding_its_lock(out, "40:50:10")
     os.killpg(first.pid, signal.SIGKILL)
     first.wait()
     code, sout, err = cli(*args)

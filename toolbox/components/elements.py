@@ -28,6 +28,14 @@ declare("FrictionElements", "train/connections/{kind}/slip", "-", ("time", "elem
 LIMIT_CHANGE = 5e-3   # a friction limit is rewritten only when it changes by more than 0.5 %
 
 
+def by_kind(elements) -> list:
+    """[(kind, element indices, specs)] of elements with a ``spec.kind``, in first-seen order."""
+    groups = {}
+    for k, e in enumerate(elements):
+        groups.setdefault(e.spec.kind, []).append(k)
+    return [(kind, idx, [elements[k].spec for k in idx]) for kind, idx in groups.items()]
+
+
 @dataclass
 class GapElement:
     """One gap element: its spec (models.vehicle.GapElementSpec) and system element."""
@@ -61,11 +69,7 @@ class GapElements(Component):
 
     def outputs(self, system, t, earlier: dict) -> dict:
         ds = {}
-        groups = {}
-        for k, e in enumerate(self.elements):
-            groups.setdefault(e.spec.kind, []).append(k)
-        for kind, idx in groups.items():
-            specs = [self.elements[k].spec for k in idx]
+        for kind, idx, specs in by_kind(self.elements):
             s_val = np.column_stack([system.history(self.s_nl[k][1])[1][:, 0] for k in idx])
             v_val = np.column_stack([system.history(self.s_nl[k][2])[1][:, 0] for k in idx])
             force = np.column_stack([np.vectorize(sp.gap.force)(s_val[:, j], v_val[:, j]) for j, sp in enumerate(specs)])
@@ -202,11 +206,7 @@ class FrictionElements(Component):
         """Per kind: the friction force (torque) of the element and its state, slip = 1 while
         sliding (|relative rate| > 1 mm/s), 0 while sticking."""
         ds = {}
-        groups = {}
-        for k, e in enumerate(self.elements):
-            groups.setdefault(e.spec.kind, []).append(k)
-        for kind, idx in groups.items():
-            specs = [self.elements[k].spec for k in idx]
+        for kind, idx, specs in by_kind(self.elements):
             force = np.column_stack([system.history(self.s_fr[k][0])[1][:, 0] for k in idx])
             rate = np.column_stack([system.history(self.s_fr[k][1])[1][:, 0] for k in idx])
             attrs = {"names": [sp.name for sp in specs]}

@@ -20,16 +20,21 @@ CASES = {
     "HSLM-A1 crossing": {"train": {"kind": "hslm", "name": "A1"}, "motion": {"speed": "300 km/h"}},
 }
 SCRIPT = """
-import json, sys, time, bridgetrain as bt
+import json, os, sys, time, bridgetrain as bt
+if os.environ.get("BENCH_WITHOUT_FAMILIES"):   # the after-tree without the elements added since (side-bearer friction)
+    import bridgetrain.nonlinear.families as families
+    families.FAMILY_MODULES = ()
 case = bt.Case.from_dict(json.loads(sys.argv[1]))
 t0 = time.perf_counter(); r = bt.run(case); wall = time.perf_counter() - t0
 print(json.dumps({"wall": wall, "simulated": r.time_reached, "ok": r.ok}))
 """
 
 
-def measure(python: str, case: dict) -> dict:
+def measure(python: str, case: dict, without_families: bool = False) -> dict:
+    import os
+    env = {**os.environ, **({"BENCH_WITHOUT_FAMILIES": "1"} if without_families else {})}
     out = subprocess.run(["taskset", "-c", "0", python, "-c", SCRIPT, json.dumps(case)], capture_output=True,
-                         text=True, check=True)
+                         text=True, check=True, env=env)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -42,6 +47,14 @@ def main(before: str, after: str, repeats: int = 2) -> None:
         b, a = (min(runs[k], key=lambda r: r["wall"]) for k in ("before", "after"))
         print(f"{name}: before {b['wall']:.2f} s, after {a['wall']:.2f} s for {a['simulated']:.2f} s simulated "
               f"(after/before {a['wall'] / b['wall']:.3f}; wall/simulated {a['wall'] / a['simulated']:.2f})", flush=True)
+        if "nonlinear" in case:   # the same elements as before: the refactor's own cost
+            runs = {"before": [], "after": []}
+            for _ in range(repeats):
+                runs["before"].append(measure(before, case))
+                runs["after"].append(measure(after, case, without_families=True))
+            b, a = (min(runs[k], key=lambda r: r["wall"]) for k in ("before", "after"))
+            print(f"{name}, same elements (no side-bearer friction): before {b['wall']:.2f} s, after "
+                  f"{a['wall']:.2f} s (after/before {a['wall'] / b['wall']:.3f})", flush=True)
 
 
 if __name__ == "__main__":

@@ -72,8 +72,11 @@ class StudyLock:
         self.handle = None
 
     def __enter__(self):
-        import fcntl
-
+        try:
+            import fcntl
+        except ImportError:     # no flock on this platform (Windows): one writer is the user's care
+            log.warning("no OS file lock on this platform: do not run two processes on %s", str(self.path)[:-5])
+            return self
         self.path.parent.mkdir(parents=True, exist_ok=True)
         handle = open(self.path, "a+")
         try:
@@ -92,6 +95,8 @@ class StudyLock:
         return self
 
     def __exit__(self, *exc):
+        if self.handle is None:
+            return False
         try:
             self.path.unlink()
         except OSError:

@@ -180,7 +180,8 @@ def write_series(group, path: str, series, catalogue_path: str | None = None):
     return ds
 
 
-COMPONENT_LABELS = ["x", "y", "z"]
+AXIS_LABELS = {"component": ["x", "y", "z"], "force_component": ["N", "V_y", "V_z"],
+               "moment_component": ["T", "M_y", "M_z"]}
 
 
 def _dimension_scale(group, dim: str, n: int, labels=None):
@@ -194,8 +195,8 @@ def _dimension_scale(group, dim: str, n: int, labels=None):
             raise ValueError(f"dimension {dim!r} of group {group.name} has length {scale.shape} and {n}: "
                              "give one of them another name in the output catalogue")
         return scale
-    if dim == "component" and n == 3:
-        data, dtype = COMPONENT_LABELS, _STR
+    if dim in AXIS_LABELS and n == len(AXIS_LABELS[dim]):
+        data, dtype = AXIS_LABELS[dim], _STR
     elif labels is not None and len(labels) == n:
         data, dtype = [str(v) for v in labels], _STR
     else:
@@ -203,7 +204,7 @@ def _dimension_scale(group, dim: str, n: int, labels=None):
     scale = group.create_dataset(dim, data=data, dtype=dtype)
     scale.make_scale(dim)
     scale.attrs["units"] = ""
-    scale.attrs["description"] = f"the {dim} axis: " + ("x, y, z (global)" if dim == "component" else
+    scale.attrs["description"] = f"the {dim} axis: " + (", ".join(AXIS_LABELS[dim]) if dim in AXIS_LABELS else
                                                         "names" if dtype is not None else "index 0..n-1")
     return scale
 

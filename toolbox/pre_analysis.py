@@ -52,3 +52,34 @@ def midspan_influence(case) -> tuple[np.ndarray, object]:
     i_mid, local = span.midspan()
     w = u[index[i_mid] + 2] - u[index[i_mid] + 4] * local[0]
     return w.reshape(n, 3), geo
+
+
+def link_influence(case) -> tuple[np.ndarray, object]:
+    """Section forces in the links (n_links, 6: N, V_y, V_z, T, M_y sagging, M_z; convention of
+    models/section_forces.py) per unit F_z, M_x, M_y at each segment reference point: (N, 3,
+    n_links, 6) [N per N, N m per N m, ...], from the same linearised span as midspan_influence:
+    F = K_link (p1 - p0), T = K_link (phi1 - phi0) with the link's marker points at +-d/2."""
+    from bridgetrain.models.span import link_stiffness
+
+    system, ctx = build_span(case.with_changes({"nonlinear.friction": False}), gravity=False)
+    span = ctx["span"]
+    system.assemble()
+    geo = span.geometry
+    n = geo.x_ref.size
+    index = np.array([system.node_index(node) for node in span.handles.nodes], dtype=int)
+    loads = np.zeros((system.coordinates().size, 3 * n))
+    for i in range(n):
+        for col, offset in enumerate((2, 3, 4)):
+            loads[index[i] + offset, 3 * i + col] = 1.0
+    u = system.linear_static(loads)                     # (n_ode2, 3n)
+    trans = np.stack([u[index + k] for k in range(3)], axis=-1)        # (n, 3n, 3)
+    rot = np.stack([u[index + 3 + k] for k in range(3)], axis=-1)
+    half = np.array([geo.d / 2, 0.0, 0.0])
+    p0 = trans[:-1] + np.cross(rot[:-1], half)
+    p1 = trans[1:] + np.cross(rot[1:], -half)
+    k = np.diag(link_stiffness(span.params, geo.d))
+    force = (p1 - p0) * k[:3]
+    moment = (rot[1:] - rot[:-1]) * k[3:]
+    out = np.concatenate([force, moment], axis=-1)      # (n_links, 3n, 6), moment about y on body 0
+    out[..., 4] *= -1.0                                  # sagging positive
+    return out.transpose(1, 0, 2).reshape(n, 3, n - 1, 6), geo

@@ -45,3 +45,43 @@ def static_midspan_deflection(case, step: float = 0.05) -> float:
     for d, p in zip(offsets, loads):
         w += p * np.interp(s - d, x, w1, left=0.0, right=0.0)
     return float(max(0.0, -w.min()))
+
+
+_LINK_INFLUENCE: dict = {}
+
+
+def static_section_maxima(case, step: float = 0.05) -> tuple[float, float]:
+    """(largest static sagging M_y [N m] over the links and the inner reference points, largest
+    static |V_z| [N] in the links) of the case's axle loads over every position of the train on
+    the span, by superposition of the single-axle influence lines (pre_analysis.link_influence),
+    as static_midspan_deflection does for the deflection."""
+    from bridgetrain.models.moving_loads import segment_loads
+    from bridgetrain.models.section_forces import reference_point_moments
+    from bridgetrain.pre_analysis import link_influence
+
+    key = repr(sorted(case.config["bridge"].items()))
+    if key not in _LINK_INFLUENCE:
+        _LINK_INFLUENCE[key] = link_influence(case)
+    influence, geo = _LINK_INFLUENCE[key]
+    length = float(geo.x_ref[-1])
+    e = case.span.track_eccentricity
+    x = np.linspace(0.0, length, int(np.ceil(length / step)) + 1)
+    s1 = np.empty((x.size, influence.shape[2], 6))
+    for j, xj in enumerate(x):
+        f, m = segment_loads(np.array([xj]), np.array([1.0]), geo, e)
+        s1[j] = (np.einsum("i,ilk->lk", f[:, 2], influence[:, 0]) + np.einsum("i,ilk->lk", m[:, 0], influence[:, 1])
+                 + np.einsum("i,ilk->lk", m[:, 1], influence[:, 2]))
+    offsets, loads = np.asarray(case.axle_positions, float), np.asarray(case.axle_loads, float)
+    s = np.arange(0.0, length + offsets[-1] + step, step)
+    total = np.zeros((s.size, influence.shape[2], 6))
+    flat = s1.reshape(x.size, -1)
+    for d, p in zip(offsets, loads):
+        pos = s - d
+        inside = (pos >= 0.0) & (pos <= length)
+        if np.any(inside):
+            w = np.array([np.interp(pos[inside], x, flat[:, c]) for c in range(flat.shape[1])]).T
+            total[inside] += p * w.reshape(-1, influence.shape[2], 6)
+    forces, moments = total[..., :3], total[..., 3:]
+    m_ref = reference_point_moments(geo.x_ref, forces, moments)[..., 1:-1, 1]
+    max_moment = float(max(0.0, moments[..., 1].max(), m_ref.max() if m_ref.size else 0.0))
+    return max_moment, float(np.abs(forces[..., 2]).max())

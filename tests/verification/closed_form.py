@@ -74,3 +74,23 @@ def modal_moving_forces(t, x_axles_fn, loads, L, EI, mu, zetas, n_modes, x_out):
     qdd = np.array([force(tt) for tt in t]).T - 2 * z[:, None] * w[:, None] * qd - (w ** 2)[:, None] * q
     phi = np.sin(jj * math.pi * x_out / L)
     return phi @ q, phi @ qdd
+
+
+def fryba_midspan_moment(t, P, c, L, EI, mu, n_modes=400):
+    """Midspan bending moment [N m], sagging positive, of the same beam and force as
+    fryba_midspan_deflection: M = -EI w'' = EI sum_j (j pi/L)^2 q_j(t) sin(j pi/2) (the series
+    converges like 1/j^2: 400 modes leave ~0.1 % of PL/4)."""
+    t = np.asarray(t, dtype=float)
+    T = L / c
+    out = np.zeros_like(t)
+    for j in range(1, n_modes + 1, 2):        # even modes vanish at midspan
+        k = j * math.pi / L
+        w = k * k * math.sqrt(EI / mu)
+        W = j * math.pi * c / L
+        amp = 2 * P / (mu * L)
+        q, _ = _sdof_from_rest(w, W, np.minimum(t, T))
+        qT, qdT = _sdof_from_rest(w, W, np.array(T))
+        tau = t - T
+        free = qT * np.cos(w * tau) + qdT / w * np.sin(w * tau)
+        out += EI * k * k * amp * np.where(t <= T, q, free) * math.sin(j * math.pi / 2)
+    return out

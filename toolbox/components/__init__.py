@@ -11,6 +11,7 @@ from typing import Callable
 from bridgetrain.components.base import Component, Context, Step
 from bridgetrain.components.drive import LongitudinalDrive
 from bridgetrain.components.elements import FrictionElements, GapElements
+from bridgetrain.components.links import SpanLinks
 from bridgetrain.components.moving_forces import MovingForces, TrainMotion
 from bridgetrain.components.span import Bearings, Span
 from bridgetrain.components.vehicles import Guidance, Vehicles
@@ -61,4 +62,4 @@ def register_train_kind(name: str, factory: Callable) -> None:
 
 def components_for(case) -> list[Component]:
     """The components of one run of ``case``, in build order."""
-    return [Span(case), Bearings(case), *TRAIN_KINDS[case.config["train"]["kind"]](case)]
+    return [Span(case), Bearings(case), SpanLinks(case), *TRAIN_KINDS[case.config["train"]["kind"]](case)]

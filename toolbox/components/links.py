@@ -1,0 +1,76 @@
+"""Section forces of the span: the forces and moments in the links (the seed's "forces and
+moments of reaction in the links"), convention of models/section_forces.py."""
+from __future__ import annotations
+
+import numpy as np
+
+from bridgetrain.catalogue import declare, metric, series
+from bridgetrain.components.base import Component, Context
+from bridgetrain.models.section_forces import link_positions, reference_point_moments
+
+declare("SpanLinks", "bridge/links/x", "m", ("link",), "x of each link (cut) along the span")
+declare("SpanLinks", "bridge/links/force", "N", ("time", "link", "force_component"),
+        "[N, V_y, V_z] at each cut, girder axes: axial (tension +), lateral and vertical shear on the "
+        "positive face (dM_y/dx = -V_z), damping included, train-induced (dead load subtracted)")
+declare("SpanLinks", "bridge/links/moment", "N m", ("time", "link", "moment_component"),
+        "[T, M_y, M_z] at each cut: torsion, vertical bending (sagging positive), lateral bending, "
+        "train-induced (dead load subtracted)")
+declare("SpanLinks", "bridge/links/dead_load_force", "N", ("link", "force_component"),
+        "[N, V_y, V_z] at each cut under dead load")
+declare("SpanLinks", "bridge/links/dead_load_moment", "N m", ("link", "moment_component"),
+        "[T, M_y, M_z] at each cut under dead load (M_y sagging positive)")
+metric("SpanLinks", "max_moment", "N m", "largest train-induced sagging M_y over the links and the segment "
+       "reference points (models/section_forces.py)")
+metric("SpanLinks", "max_shear", "N", "largest train-induced |V_z| in the links")
+metric("SpanLinks", "daf_moment", "-", "max_moment / the static one of the same train (link influence lines)")
+metric("SpanLinks", "daf_shear", "-", "max_shear / the static one of the same train (link influence lines)")
+
+
+def _section(force_local: np.ndarray, torque_local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The connector's force and torque on its first body (the left segment) -> the section
+    forces of models/section_forces.py (only M_y changes sign: sagging positive)."""
+    moment = np.array(torque_local, dtype=float, copy=True)
+    moment[..., 1] *= -1.0
+    return np.asarray(force_local, dtype=float), moment
+
+
+class SpanLinks(Component):
+    """Section forces in every link of the span, at every output time."""
+
+    name = "span_links"
+
+    def __init__(self, case):
+        self.case = case
+
+    def build(self, system, ctx: Context) -> None:
+        self.span = ctx["span"]
+
+    def add_sensors(self, system) -> None:
+        links = self.span.handles.links
+        self.s_force = [system.object_sensor(o, "ForceLocal") for o in links]
+        self.s_torque = [system.object_sensor(o, "TorqueLocal") for o in links]
+
+    def after_static(self, system) -> None:
+        self.dead = _section(np.array([system.sensor_value(s) for s in self.s_force]),
+                             np.array([system.sensor_value(s) for s in self.s_torque]))
+
+    def outputs(self, system, t, earlier: dict) -> dict:
+        force, moment = _section(np.stack([system.history(s)[1] for s in self.s_force], axis=1),
+                                 np.stack([system.history(s)[1] for s in self.s_torque], axis=1))
+        return {"bridge/links/x": series("bridge/links/x", link_positions(self.span.geometry.x_ref)),
+                "bridge/links/force": series("bridge/links/force", force - self.dead[0][None]),
+                "bridge/links/moment": series("bridge/links/moment", moment - self.dead[1][None]),
+                "bridge/links/dead_load_force": series("bridge/links/dead_load_force", self.dead[0]),
+                "bridge/links/dead_load_moment": series("bridge/links/dead_load_moment", self.dead[1])}
+
+    def summary(self, ds) -> dict:
+        from bridgetrain.static_deflection import static_section_maxima
+
+        force, moment = ds["bridge/links/force"].data, ds["bridge/links/moment"].data
+        at_points = reference_point_moments(self.span.geometry.x_ref, force, moment)[:, 1:-1, 1]
+        peak_moment = float(max(moment[..., 1].max(initial=0.0), at_points.max(initial=0.0)))
+        peak_shear = float(np.abs(force[..., 2]).max(initial=0.0))
+        static_moment, static_shear = static_section_maxima(self.case)
+        return {"max_moment": peak_moment, "max_shear": peak_shear,
+                "daf_moment": peak_moment / static_moment if static_moment > 0 else np.nan,
+                "daf_shear": peak_shear / static_shear if static_shear > 0 else np.nan}

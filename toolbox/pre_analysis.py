@@ -31,47 +31,46 @@ def span_dead_load_shape(case):
     return np.column_stack([q[idx + 2], q[idx + 3], q[idx + 4]]), normals
 
 
-def midspan_influence(case) -> tuple[np.ndarray, object]:
-    """Influence coefficients (N, 3) [m per N, m per N m] of the midspan vertical displacement for
-    F_z, M_x, M_y at each segment reference point: the same span model without dead load,
-    linearised at its reference configuration, bearings projected out, one factorisation for
-    all 3 N unit loads (toolbox/system.py linear_static). The midspan point sits at ``local``
-    from its segment's reference point: w = u_z - phi_y x_local (small rotations). Agrees with 3 N
-    separate static solutions to 3e-9 (measured at N = 21 and 41) at a cost that grows gently with N."""
+def unit_load_response(case):
+    """(span component, ODE2 index of each segment node, u (n_ode2, 3 N)): displacements of the
+    span model without dead load, linearised at its reference configuration with the bearings
+    projected out, for a unit F_z, M_x, M_y at each segment reference point (columns 3 i + 0, 1,
+    2); one factorisation for all 3 N loads (toolbox/system.py linear_static). Agrees with 3 N
+    separate static solutions to 3e-9 (measured at N = 21 and 41), at a cost that grows gently
+    with N. The influence lines of the midspan deflection and of the link forces come from it."""
     system, ctx = build_span(case.with_changes({"nonlinear.friction": False}), gravity=False)
     span = ctx["span"]
     system.assemble()
-    geo = span.geometry
-    n = geo.x_ref.size
+    n = span.geometry.x_ref.size
     index = np.array([system.node_index(node) for node in span.handles.nodes], dtype=int)
     loads = np.zeros((system.coordinates().size, 3 * n))
     for i in range(n):   # F_z, then moments about x and y (the Tait-Bryan rotation coordinates at 0)
         for col, offset in enumerate((2, 3, 4)):
             loads[index[i] + offset, 3 * i + col] = 1.0
-    u = system.linear_static(loads)
+    return span, index, system.linear_static(loads)
+
+
+def midspan_influence(case, response=None) -> tuple[np.ndarray, object]:
+    """Influence coefficients (N, 3) [m per N, m per N m] of the midspan vertical displacement for
+    F_z, M_x, M_y at each segment reference point (``response``: unit_load_response(case), made
+    if not given). The midspan point sits at ``local`` from its segment's reference point:
+    w = u_z - phi_y x_local (small rotations)."""
+    span, index, u = response or unit_load_response(case)
     i_mid, local = span.midspan()
     w = u[index[i_mid] + 2] - u[index[i_mid] + 4] * local[0]
-    return w.reshape(n, 3), geo
+    return w.reshape(index.size, 3), span.geometry
 
 
-def link_influence(case) -> tuple[np.ndarray, object]:
+def link_influence(case, response=None) -> tuple[np.ndarray, object]:
     """Section forces in the links (n_links, 6: N, V_y, V_z, T, M_y sagging, M_z; convention of
     models/section_forces.py) per unit F_z, M_x, M_y at each segment reference point: (N, 3,
-    n_links, 6) [N per N, N m per N m, ...], from the same linearised span as midspan_influence:
-    F = K_link (p1 - p0), T = K_link (phi1 - phi0) with the link's marker points at +-d/2."""
+    n_links, 6) [N per N, N m per N m, ...], from unit_load_response: F = K_link (p1 - p0),
+    T = K_link (phi1 - phi0) with the link's marker points at +-d/2 (small rotations)."""
     from bridgetrain.models.span import link_stiffness
 
-    system, ctx = build_span(case.with_changes({"nonlinear.friction": False}), gravity=False)
-    span = ctx["span"]
-    system.assemble()
+    span, index, u = response or unit_load_response(case)
     geo = span.geometry
-    n = geo.x_ref.size
-    index = np.array([system.node_index(node) for node in span.handles.nodes], dtype=int)
-    loads = np.zeros((system.coordinates().size, 3 * n))
-    for i in range(n):
-        for col, offset in enumerate((2, 3, 4)):
-            loads[index[i] + offset, 3 * i + col] = 1.0
-    u = system.linear_static(loads)                     # (n_ode2, 3n)
+    n = index.size
     trans = np.stack([u[index + k] for k in range(3)], axis=-1)        # (n, 3n, 3)
     rot = np.stack([u[index + 3 + k] for k in range(3)], axis=-1)
     half = np.array([geo.d / 2, 0.0, 0.0])

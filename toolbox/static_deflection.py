@@ -15,7 +15,41 @@ from __future__ import annotations
 import numpy as np
 
 
-_INFLUENCE: dict = {}   # span configuration -> influence coefficients (one per process)
+_INFLUENCE: dict = {}   # span configuration -> (midspan influence, link influence, geometry), one per process
+
+
+def _influence(case):
+    """The span's influence coefficients (midspan deflection, link section forces) from one
+    unit-load solution (pre_analysis.unit_load_response), cached per span configuration."""
+    from bridgetrain.pre_analysis import link_influence, midspan_influence, unit_load_response
+
+    key = repr(sorted(case.config["bridge"].items()))
+    if key not in _INFLUENCE:
+        response = unit_load_response(case)
+        mid, geo = midspan_influence(case, response)
+        links, _ = link_influence(case, response)
+        _INFLUENCE[key] = mid, links, geo
+    return _INFLUENCE[key]
+
+
+def _unit_axle_loads(case, geo, step: float):
+    """(x grid [m] over the span every ``step``, W (n_x, N, 3)): the segment loads F_z, M_x, M_y
+    of a unit axle at each x (models/moving_loads.segment_loads, as in the runs)."""
+    from bridgetrain.models.moving_loads import segment_loads
+
+    length = float(geo.x_ref[-1])
+    e = case.span.track_eccentricity
+    x = np.linspace(0.0, length, int(np.ceil(length / step)) + 1)
+    w = np.empty((x.size, geo.x_ref.size, 3))
+    for j, xj in enumerate(x):
+        f, m = segment_loads(np.array([xj]), np.array([1.0]), geo, e)
+        w[j] = np.column_stack([f[:, 2], m[:, 0], m[:, 1]])
+    return x, w
+
+
+def _train_positions(case, length: float, step: float) -> np.ndarray:
+    """x [m] of the first axle over every position of the train on the span, every ``step``."""
+    return np.arange(0.0, length + float(np.asarray(case.axle_positions, float)[-1]) + step, step)
 
 
 def static_midspan_deflection(case, step: float = 0.05) -> float:
@@ -24,30 +58,14 @@ def static_midspan_deflection(case, step: float = 0.05) -> float:
 
     By superposition: the single-axle influence line w1(x) on an x grid of ``step`` (through
     the segment loads, as in the runs), then w(s) = sum_k P_k w1(s - d_k) for all s at once."""
-    from bridgetrain.models.moving_loads import segment_loads
-
-    from bridgetrain.pre_analysis import midspan_influence
-
-    key = repr(sorted(case.config["bridge"].items()))
-    if key not in _INFLUENCE:
-        _INFLUENCE[key] = midspan_influence(case)
-    influence, geo = _INFLUENCE[key]
-    length = float(geo.x_ref[-1])
-    e = case.span.track_eccentricity
-    x = np.linspace(0.0, length, int(np.ceil(length / step)) + 1)
-    w1 = np.empty(x.size)
-    for j, xj in enumerate(x):
-        f, m = segment_loads(np.array([xj]), np.array([1.0]), geo, e)
-        w1[j] = np.sum(f[:, 2] * influence[:, 0] + m[:, 0] * influence[:, 1] + m[:, 1] * influence[:, 2])
-    offsets, loads = np.asarray(case.axle_positions, float), np.asarray(case.axle_loads, float)
-    s = np.arange(0.0, length + offsets[-1] + step, step)
+    influence, _, geo = _influence(case)
+    x, unit = _unit_axle_loads(case, geo, step)
+    w1 = np.einsum("jnc,nc->j", unit, influence)
+    s = _train_positions(case, float(geo.x_ref[-1]), step)
     w = np.zeros(s.size)
-    for d, p in zip(offsets, loads):
+    for d, p in zip(case.axle_positions, case.axle_loads):
         w += p * np.interp(s - d, x, w1, left=0.0, right=0.0)
     return float(max(0.0, -w.min()))
-
-
-_LINK_INFLUENCE: dict = {}
 
 
 def static_section_maxima(case, step: float = 0.05) -> tuple[float, float]:
@@ -55,32 +73,16 @@ def static_section_maxima(case, step: float = 0.05) -> tuple[float, float]:
     static |V_z| [N] in the links) of the case's axle loads over every position of the train on
     the span, by superposition of the single-axle influence lines (pre_analysis.link_influence),
     as static_midspan_deflection does for the deflection."""
-    from bridgetrain.models.moving_loads import segment_loads
     from bridgetrain.models.section_forces import reference_point_moments
-    from bridgetrain.pre_analysis import link_influence
 
-    key = repr(sorted(case.config["bridge"].items()))
-    if key not in _LINK_INFLUENCE:
-        _LINK_INFLUENCE[key] = link_influence(case)
-    influence, geo = _LINK_INFLUENCE[key]
-    length = float(geo.x_ref[-1])
-    e = case.span.track_eccentricity
-    x = np.linspace(0.0, length, int(np.ceil(length / step)) + 1)
-    s1 = np.empty((x.size, influence.shape[2], 6))
-    for j, xj in enumerate(x):
-        f, m = segment_loads(np.array([xj]), np.array([1.0]), geo, e)
-        s1[j] = (np.einsum("i,ilk->lk", f[:, 2], influence[:, 0]) + np.einsum("i,ilk->lk", m[:, 0], influence[:, 1])
-                 + np.einsum("i,ilk->lk", m[:, 1], influence[:, 2]))
-    offsets, loads = np.asarray(case.axle_positions, float), np.asarray(case.axle_loads, float)
-    s = np.arange(0.0, length + offsets[-1] + step, step)
-    total = np.zeros((s.size, influence.shape[2], 6))
-    flat = s1.reshape(x.size, -1)
-    for d, p in zip(offsets, loads):
-        pos = s - d
-        inside = (pos >= 0.0) & (pos <= length)
-        if np.any(inside):
-            w = np.array([np.interp(pos[inside], x, flat[:, c]) for c in range(flat.shape[1])]).T
-            total[inside] += p * w.reshape(-1, influence.shape[2], 6)
+    _, influence, geo = _influence(case)
+    x, unit = _unit_axle_loads(case, geo, step)
+    s1 = np.einsum("jnc,nclk->jlk", unit, influence).reshape(x.size, -1)     # (n_x, n_links * 6)
+    s = _train_positions(case, float(geo.x_ref[-1]), step)
+    total = np.zeros((s.size, s1.shape[1]))
+    for d, p in zip(case.axle_positions, case.axle_loads):
+        total += p * np.column_stack([np.interp(s - d, x, s1[:, c], left=0.0, right=0.0) for c in range(s1.shape[1])])
+    total = total.reshape(s.size, influence.shape[2], 6)
     forces, moments = total[..., :3], total[..., 3:]
     m_ref = reference_point_moments(geo.x_ref, forces, moments)[..., 1:-1, 1]
     max_moment = float(max(0.0, moments[..., 1].max(), m_ref.max() if m_ref.size else 0.0))

@@ -26,6 +26,15 @@ def _sdof_from_rest(omega, Omega, t):
     return q, qd
 
 
+def _crossing_then_free(omega, Omega, t, T):
+    """q(t) of a mode under sin(Omega t) during the crossing (t <= T), then free vibration from
+    the state it had at T (undamped)."""
+    q, _ = _sdof_from_rest(omega, Omega, np.minimum(t, T))
+    qT, qdT = _sdof_from_rest(omega, Omega, np.array(T))
+    tau = t - T
+    return np.where(t <= T, q, qT * np.cos(omega * tau) + qdT / omega * np.sin(omega * tau))
+
+
 def fryba_midspan_deflection(t, P, c, L, EI, mu, n_modes=50):
     """Midspan deflection [m], positive downward, of an undamped simply supported beam under a
     constant force P [N] crossing at speed c [m/s] (Fryba 1972, Vibration of solids and structures
@@ -38,11 +47,7 @@ def fryba_midspan_deflection(t, P, c, L, EI, mu, n_modes=50):
         w = (j * math.pi / L) ** 2 * math.sqrt(EI / mu)
         W = j * math.pi * c / L
         amp = 2 * P / (mu * L)
-        q, _ = _sdof_from_rest(w, W, np.minimum(t, T))
-        qT, qdT = _sdof_from_rest(w, W, np.array(T))
-        tau = t - T
-        free = qT * np.cos(w * tau) + qdT / w * np.sin(w * tau)
-        out += amp * np.where(t <= T, q, free) * math.sin(j * math.pi / 2)
+        out += amp * _crossing_then_free(w, W, t, T) * math.sin(j * math.pi / 2)
     return out
 
 
@@ -88,9 +93,5 @@ def fryba_midspan_moment(t, P, c, L, EI, mu, n_modes=400):
         w = k * k * math.sqrt(EI / mu)
         W = j * math.pi * c / L
         amp = 2 * P / (mu * L)
-        q, _ = _sdof_from_rest(w, W, np.minimum(t, T))
-        qT, qdT = _sdof_from_rest(w, W, np.array(T))
-        tau = t - T
-        free = qT * np.cos(w * tau) + qdT / w * np.sin(w * tau)
-        out += EI * k * k * amp * np.where(t <= T, q, free) * math.sin(j * math.pi / 2)
+        out += EI * k * k * amp * _crossing_then_free(w, W, t, T) * math.sin(j * math.pi / 2)
     return out

@@ -109,7 +109,7 @@ def _case(args):
 
         from bridgetrain.hdf5io import damaged_file_guard, open_results
         path, run = args.from_file
-        with open_results(path) as f, damaged_file_guard(path):
+        with damaged_file_guard(path), open_results(path) as f:
             runs = f["runs"]
             if "/" in run or run not in runs or not isinstance(runs[run], h5py.Group):
                 raise ConfigError("--from", f"{path} {run}", "a run of the file: " + ", ".join(list(runs)[:20]))
@@ -240,7 +240,7 @@ def _cmd_sweep(args) -> int:
 def _cmd_info(args) -> int:
     from bridgetrain.hdf5io import damaged_file_guard, open_results
 
-    with open_results(args.file) as f, damaged_file_guard(args.file):
+    with damaged_file_guard(args.file), open_results(args.file) as f:
         a = f.attrs
         if args.json:
             print(json.dumps(_info_json(f), indent=2))

@@ -282,12 +282,16 @@ def open_results(path) -> h5py.File:
         f = h5py.File(p, "r")
     except (OSError, FileNotFoundError) as exc:
         raise ConfigError("file", str(p), "a readable bridgetrain HDF5 results file", str(exc).split(":")[0]) from None
-    if f.attrs.get("format") != FORMAT:
+    try:
+        fmt = f.attrs.get("format")
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError):
+        fmt = None
+    if fmt != FORMAT:
         f.close()
         raise ConfigError("file", str(p), f"a bridgetrain results file (attribute format = {FORMAT!r})")
     try:
         version = int(f.attrs.get("format_version", 0))
-    except (TypeError, ValueError):
+    except (OSError, KeyError, TypeError, ValueError, RuntimeError):
         f.close()
         raise ConfigError("file", str(p), "a bridgetrain results file with an integer format_version") from None
     if version > FORMAT_VERSION:

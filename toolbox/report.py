@@ -257,7 +257,7 @@ def build_report(path, pdf_path=None, png_dir=None, deck: str = "ballasted") -> 
     path = Path(path)
     pdf_path = Path(pdf_path) if pdf_path else path.with_suffix(".pdf")
     _check_outputs(pdf_path, png_dir)
-    with open_results(path) as f, damaged_file_guard(path):
+    with damaged_file_guard(path), open_results(path) as f:
         try:
             f["summary/run"], f["runs"], f["config"]
         except KeyError:

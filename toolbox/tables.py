@@ -30,7 +30,7 @@ def summary_table(path):
     pd = _need("pandas")
     from bridgetrain.hdf5io import damaged_file_guard, open_results as open_h5
 
-    with open_h5(path) as f, damaged_file_guard(path):
+    with damaged_file_guard(path), open_h5(path) as f:
         s = f["summary"]
         columns, units = {}, {}
         for key in s:

@@ -65,8 +65,9 @@ def test_damaged_file_in_info_report_and_rerun(tmp_path, good, how):
             (tmp_path / "again.h5").unlink()
 
 
-def test_random_byte_flips_never_give_a_traceback(tmp_path, good):
-    rng = random.Random(14)
+@pytest.mark.parametrize("seed", [14, 15, 16, 17])
+def test_random_byte_flips_never_give_a_traceback(tmp_path, good, seed):
+    rng = random.Random(seed)
     data = bytearray(good.read_bytes())
     for _ in range(2000):
         i = rng.randrange(len(data))

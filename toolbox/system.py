@@ -320,9 +320,6 @@ class System:
         get, var = self.mbs.GetObjectOutput, _VAR[variable]
         return [get(o, var) for o in objects]
 
-    def body_point_output(self, body: int, variable: str, local) -> np.ndarray:
-        return np.asarray(self.mbs.GetObjectOutputBody(int(body), _VAR[variable], localPosition=_floats(local)))
-
     def node_output(self, node: int, variable: str) -> np.ndarray:
         return np.asarray(self.mbs.GetNodeOutput(int(node), _VAR[variable]))
 

@@ -9,7 +9,7 @@ from bridgetrain.models.moving_loads import add_equivalent_loads
 from bridgetrain.models.span import add_span, span_geometry
 from bridgetrain.models.supports import add_bearings, default_bearings
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
-from bridgetrain.nonlinear.friction_rules import friction_limit
+from bridgetrain.nonlinear.friction_rules import rule_of
 from bridgetrain.catalogue import declare, metric, series
 from bridgetrain.result import summary_metrics
 from bridgetrain.signals import en1990_cutoff
@@ -184,6 +184,7 @@ class Bearings(Component):
         self.case = case
         nl = case.config["nonlinear"]
         self.mu = nl["bearing_friction"] if nl["friction"] else None
+        self.rule = rule_of("coulomb")    # mu N, bound once (called every step)
         self.friction = []   # [(CoordinateElement, BearingHandles)]
 
     def build(self, system, ctx: Context) -> None:
@@ -224,7 +225,7 @@ class Bearings(Component):
     def update(self, system, step) -> None:
         for el, bh in self.friction:
             n = sum(abs(np.asarray(system.output(o.index, o.output))[2]) for o in bh.objects)
-            system.set_friction_limit(el, friction_limit("coulomb", {"mu": self.mu}, n))
+            system.set_friction_limit(el, self.rule({"mu": self.mu}, n, False))
 
     def outputs(self, system, t, earlier: dict) -> dict:
         ds = {}

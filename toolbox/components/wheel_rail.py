@@ -41,13 +41,10 @@ STIFFNESS_REWRITE = 5e-3    # a wheel's normal stiffness is rewritten when it ch
 
 @dataclass
 class Wheel:
-    """One wheel's contact: its normal contact element, the train body carrying it (index in the
-    spec), its contact-point offset [m], the rail's y [m] and its damping load (or None)."""
+    """One wheel's contact: its normal contact element and its damping load (or None); the
+    carrying body, contact offset and rail y of all wheels are the component's arrays."""
 
     contact: object          # system.UnilateralContact
-    body: int
-    offset: np.ndarray
-    rail_y: float
     damping_load: int | None
 
 
@@ -105,7 +102,7 @@ class WheelRailContact(Component):
             load = None
             if self.damping[k] > 0:
                 load = system.add_force(system.add_point(body, w.offset))
-            self.wheels.append(Wheel(contact, int(body_of[k]), offsets[k], float(rail_y[k]), load))
+            self.wheels.append(Wheel(contact, load))
         self.wheel_body = body_of
         self.wheel_markers = [w.contact.marker for w in self.wheels]
         self.wheel_offsets = offsets

@@ -186,7 +186,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
     ]},
     "solver": {k.name: k for k in [
         _k("time_step", "float", None, "s", "integration time step; default 1e-3 s for moving forces, "
-           "5e-4 s for multibody trains (deck accelerations within ~2 %, bench/), 2e-3 s on the modal span "
+           "1e-3 s for multibody trains (R1 EN acceleration, Delta Q/Q, deflection within 0.1 % of 5e-4 s, bench/bench_r1.py), 2e-3 s on the modal span "
            "(exact integration: the step only samples the moving load)", 1.0e-6, 1.0e-2),
         _k("end_time", "float", 0.0, "s", "simulated time, 0 = until the last axle has left plus after_time", 0.0, 3600.0),
         _k("after_time", "float", 0.5, "s", "free vibration after the last axle has left", 0.0, 600.0),
@@ -402,7 +402,7 @@ def resolve(raw: dict) -> dict:
         if resolved["bridge"]["model"] == "modal":
             from bridgetrain.models.span import SpanParameters
             h = min(2.0e-3, 1.0 / (100.0 * SpanParameters.from_config(resolved["bridge"]).vertical_frequency(1)))
-        resolved["solver"]["time_step"] = 5.0e-4 if multibody else h
+        resolved["solver"]["time_step"] = 1.0e-3 if multibody else h
     _check_profile(resolved["track"])
     _check_profile_files(resolved["nonlinear"])
     _cross_checks(resolved)

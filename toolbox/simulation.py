@@ -38,6 +38,7 @@ class Simulation:
         self.updating_before_static = [c for c in self.updating if c.updates_before_static]
         self.ending = [c for c in self.components if type(c).end_step is not Component.end_step]
         self.last_slow = -1.0
+        self.dt = 0.0       # s, the step of the dynamic solves (0 before them: the statics)
 
     def each(self, phase: str, *args) -> None:
         for component in self.components:
@@ -49,7 +50,7 @@ class Simulation:
         slow = t - self.last_slow >= SLOW_UPDATE - 1e-9 or t == 0.0
         if slow:
             self.last_slow = t
-        step = Step(t, slow)
+        step = Step(t, slow, 0.0 if before_static else self.dt)
         for component in (self.updating_before_static if before_static else self.updating):
             component.update(self.system, step)
         for component in self.ending:
@@ -76,6 +77,7 @@ class Simulation:
         self.step(0.0, before_static=True)
         system.solve_static()            # dead load of span and train; becomes the initial state
         self.each("after_static")
+        self.dt = s["time_step"]
         system.solve_dynamic(s["time_step"], s["time_step"], s["spectral_radius"])   # one step at rest
         self.each("after_rest")
         self.each("start")

@@ -110,6 +110,7 @@ class System:
         self.mbs = self._container.AddSystem()
         self._retargeted = False
         self._interrupted = False
+        self._indices: dict = {}        # cached coordinate indices of contacts and constraints (after assemble)
         self.messages: list[str] = []   # what Exudyn printed while solving (kept, never shown)
 
     # --- building --------------------------------------------------------------------
@@ -319,6 +320,29 @@ class System:
         """``output`` of many objects at once (one lookup of the variable, no per-call overhead)."""
         get, var = self.mbs.GetObjectOutput, _VAR[variable]
         return [get(o, var) for o in objects]
+
+    def contact_gaps(self, contacts) -> np.ndarray:
+        """Gaps g [m] (< 0 in contact) of unilateral contacts (UnilateralContact) as of the end of
+        the last step: their data coordinates, which Exudyn's contact sets to the gap after each
+        step (equal to the ``Distance`` output until a marker moves), read in one call without
+        the per-object output vector Exudyn allocates."""
+        index = self._data_index(contacts)
+        return np.asarray(self.mbs.systemData.GetDataCoordinates())[index]
+
+    def _data_index(self, contacts) -> np.ndarray:
+        key = ("data", tuple(c.contact for c in contacts))
+        if key not in self._indices:
+            self._indices[key] = np.array([self.mbs.systemData.GetObjectLTGData(c.contact)[0] for c in contacts],
+                                          dtype=int)
+        return self._indices[key]
+
+    def constraint_forces(self, objects) -> np.ndarray:
+        """Forces [N] of coordinate constraints (add_coordinate_constraint) at the end of the last
+        step: their Lagrange multipliers, the same as their ``Force`` output, in one call."""
+        key = ("ae", tuple(objects))
+        if key not in self._indices:
+            self._indices[key] = np.array([self.mbs.systemData.GetObjectLTGAE(int(o))[0] for o in objects], dtype=int)
+        return np.asarray(self.mbs.systemData.GetAECoordinates())[self._indices[key]]
 
     def node_output(self, node: int, variable: str) -> np.ndarray:
         return np.asarray(self.mbs.GetNodeOutput(int(node), _VAR[variable]))

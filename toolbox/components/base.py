@@ -26,11 +26,14 @@ import numpy as np
 @dataclass
 class Step:
     """What one time step's updates share: end-of-step time t [s], whether the lagged (slow)
-    updates are due, and the train kinematics once computed (predicted x of every train body
-    [m] at t, their current x-velocities [m/s], the train speed [m/s])."""
+    updates are due, the step size dt [s] (the state the updates read is the one at t - dt:
+    Exudyn calls the pre-step function with the end time, before the step), and the train
+    kinematics once computed (predicted x of every train body [m] at t, their current
+    x-velocities [m/s], the train speed [m/s])."""
 
     t: float
     slow_due: bool = True
+    dt: float = 0.0
     x_bodies: np.ndarray | None = None
     v_bodies: np.ndarray | None = None
     speed: float = 0.0

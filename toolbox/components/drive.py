@@ -228,8 +228,7 @@ class PrescribedDrive(Component):
         # what the driving constraints carry now (their output is the force the rail gets)
         on_rail = -f
         if self.constraints:
-            held = np.asarray(system.outputs(self.constraints, "Force"), dtype=float).reshape(len(self.constraints), -1)
-            np.add.at(on_rail, self.held_at, held[:, 0])
+            np.add.at(on_rail, self.held_at, system.constraint_forces(self.constraints))
         contact = self.ctx["wheel_rail"]
         x_axles = step.x_bodies[self.ws]
         zero = np.zeros(x_axles.size)

@@ -105,11 +105,13 @@ class Vehicles(Component):
                        for c in self.connections]
 
     def update(self, system, step) -> None:
-        """Kinematics of the step: x of every body's COG at the end-of-step time (from the
-        current state and velocity), the current x-velocities and the train speed."""
+        """Kinematics of the step: x of every body's COG at the end-of-step time, x + v dt
+        from the state at the start of the step (the rail-side contact points are placed
+        there, so the gap is right where the implicit step evaluates it), the current
+        x-velocities and the train speed."""
         q, v = system.coordinates(), system.velocities()
         v_x = v[self.x_index]
-        step.x_bodies = self.x0 + q[self.x_index] + v_x * max(step.t - system.time(), 0.0)
+        step.x_bodies = self.x0 + q[self.x_index] + v_x * step.dt
         step.v_bodies = v_x
         drive = self.drive
         if drive is not None and drive.active:

@@ -142,7 +142,7 @@ class WheelRailContact(Component):
             wheel = system.add_frame(veh.bodies[i], [0.0, 0.0, -law.wheel_radius])
             self.wheelsets.append(Wheelset(i, system.add_spring_damper(rail, wheel, K, D), rail, law))
         self.creep_body = np.full(len(self.wheelsets), self.ground, dtype=int)
-        self.wheel_contacts = [w.contact.contact for w in self.wheels]
+        self.unilateral = [w.contact for w in self.wheels]     # their contacts (System.contact_gaps)
         self.creep_connectors = [ws.connector for ws in self.wheelsets]
         self.ws_body = np.array([ws.body for ws in self.wheelsets], dtype=int)
         ws_of = {ws.body: k for k, ws in enumerate(self.wheelsets)}
@@ -235,8 +235,7 @@ class WheelRailContact(Component):
             self.near = np.flatnonzero(near | (self.irregularity is not None))
             self.gap = np.ones(nw)
             if self.near.size:
-                self.gap[self.near] = np.array(system.outputs([self.wheel_contacts[k] for k in self.near], "Distance"),
-                                               dtype=float).reshape(self.near.size, -1)[:, 0]
+                self.gap[self.near] = system.contact_gaps(self.unilateral)[self.near]
             self.rail_line.share_loads(xw, self.wheel_rail_y + self.ecc, np.maximum(0.0, -self.stiffness * self.gap), rows)
         markers = self.wheel_markers
         for k in np.flatnonzero(body != self.current_body):
@@ -427,7 +426,7 @@ class ProfileContact(Component):
     def apply(self, system, xs: np.ndarray, speed: float) -> None:
         contact, table = self.contact, self.table
         wheelsets = contact.wheelsets
-        gap = np.array(system.outputs(contact.wheel_contacts, "Distance"), dtype=float)
+        gap = system.contact_gaps(contact.unilateral)
         q_wheel = np.maximum(0.0, -contact.stiffness * gap)
         connectors = contact.creep_connectors
         u = np.array([v[1] for v in system.outputs(connectors, "DisplacementLocal")])
@@ -568,7 +567,7 @@ class RailProfileDamping(Component):
                 or all(w.damping_load is None for w in contact.wheels):
             return
         xw = contact.xw
-        gap = contact.gap if contact.rail_line is not None else np.array(system.outputs(contact.wheel_contacts, "Distance"))
+        gap = contact.gap if contact.rail_line is not None else system.contact_gaps(contact.unilateral)
         in_contact = np.asarray(gap, dtype=float).ravel() < 0
         slope = self.rail_slope(xw) if contact.profile is not None else np.zeros(xw.size)
         if contact.irregularity is not None:

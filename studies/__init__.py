@@ -84,6 +84,7 @@ class Study:
     figures: tuple = ("daf_vs_speed", "section_daf_vs_speed", "acceleration_vs_speed", "wheel_unloading_vs_speed")
     reference_force: tuple | None = None   # (dataset under /study/ [N], legend label)
     base: tuple = ()    # ("section.key", value) pairs every run of the study has, set before the CLI checks the case
+    histories: str = "all"   # default of what the file keeps of the runs' time histories: "all" | "governing"
 
     def option(self, name: str) -> StudyOption | None:
         return next((o for o in self.options if o.name == name), None)
@@ -135,8 +136,13 @@ def find(name: str) -> Study | None:
     return STUDIES.get(name)
 
 
-def run(name: str, case, path, options: dict | None = None, workers=None, scheduler=None, progress=True):
-    """Plan, run (resuming) and post-process study ``name`` of ``case`` into ``path``."""
+def run(name: str, case, path, options: dict | None = None, workers=None, scheduler=None, progress=True,
+        histories: str | None = None):
+    """Plan, run (resuming) and post-process study ``name`` of ``case`` into ``path``.
+    ``histories``: "all" keeps every run's time histories, "governing" those of the governing
+    runs only (for every metric the run with its largest value, per label the run with the
+    largest governing metric; the others keep summary, configuration and attributes); default:
+    the study's (``Study.histories``)."""
     from bridgetrain.runner import run_study
 
     from bridgetrain.errors import ConfigError
@@ -147,10 +153,16 @@ def run(name: str, case, path, options: dict | None = None, workers=None, schedu
         if study.option(key) is None:
             taken = ", ".join(o.name for o in study.options) or "none"
             raise ConfigError(f"option {key}", options[key], f"an option of study {name!r} (it takes: {taken})")
+    histories = histories or study.histories
+    from bridgetrain.study_store import HISTORIES
+    if histories not in HISTORIES:
+        raise ConfigError("--histories", histories, "one of " + ", ".join(HISTORIES))
     parameters, specs = study.plan(case, options)
+    if histories != "all":     # part of the study's fingerprint: a file is resumed with the same choice
+        parameters = {**parameters, "histories": histories}
     post = None if study.post is None else (lambda summary: study.post(case, parameters, summary))
     return run_study(name, parameters, case, specs, path, workers=workers, scheduler=scheduler,
-                     progress=progress, post=post)
+                     progress=progress, post=post, histories=histories, governing_metric=study.governing_metric)
 
 
 # the built-in studies register themselves on import

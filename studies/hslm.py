@@ -106,4 +106,5 @@ STUDY = register_study(Study(
                          "speed every 5 km/h)", "km/h"),
              StudyOption("line_speed", "kmh", "line speed in km/h (default 350): the range ends at 1.2 x it", "km/h")),
     figures=("hslm_envelope_vs_speed", "hslm_daf_envelope_vs_speed"),
-    base=(("train.kind", "hslm"), ("train.name", "A1"))))
+    base=(("train.kind", "hslm"), ("train.name", "A1")),
+    histories="governing"))     # 290 crossings: the governing ones keep their time histories (--histories all: every one)

@@ -57,6 +57,9 @@ def _parser() -> argparse.ArgumentParser:
                         help=f"{option.help}{unit} ({', '.join(takers)})")
     sp.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores; 1 = in this process)")
     sp.add_argument("--scheduler", default=None, metavar="ADDRESS", help="dask.distributed scheduler (optional extra)")
+    sp.add_argument("--histories", default=None, choices=("all", "governing"),
+                    help="time histories kept: of every run, or of the governing runs only (for every metric the "
+                         "run with its largest value); default all, governing for hslm")
     sp = sub.add_parser("report", help="design-report PDF (and PNGs) of a results or study file")
     sp.add_argument("file", help="results or study file (.h5)")
     sp.add_argument("-o", "--output", default=None, help="report PDF (default: FILE with .pdf)")
@@ -193,7 +196,7 @@ def _cmd_study(args) -> int:
     out = _output(args, f"bridgetrain-{args.name}")
     args.output = str(out)      # named in the resume hint on Ctrl-C
     results = studies.run(args.name, case, out, options, workers=args.workers, scheduler=args.scheduler,
-                          progress=not args.quiet)
+                          progress=not args.quiet, histories=args.histories)
     failed = [r for r in results.values() if not r.ok]
     log.info("study %s: %d runs done now (%d failed) -> %s", args.name, len(results), len(failed), out)
     return 1 if failed else 0

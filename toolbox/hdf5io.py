@@ -64,6 +64,11 @@ def write_header(file, complete: bool):
     return a
 
 
+# run attr ``histories`` of a study run stored without its time histories (study --histories governing)
+SUMMARY_ONLY = "summary only: the study kept the time histories of its governing runs; rerun this one with " \
+               "bridgetrain run --from FILE RUN"
+
+
 class ResultsWriter:
     """Write runs one by one into a results file; finish() renames it to its final name.
 
@@ -84,9 +89,12 @@ class ResultsWriter:
         self.rows: list[dict] = []
         self.order = order
 
-    def add(self, result) -> None:
-        """Write one run (a Result) and flush it to disk."""
+    def add(self, result, histories: bool = True) -> None:
+        """Write one run (a Result) and flush it to disk; without ``histories`` its summary,
+        configuration and attributes only (attr ``histories`` says so)."""
         g = self.file["runs"].create_group(result.name)
+        if not histories:
+            g.attrs["histories"] = SUMMARY_ONLY
         g.attrs.update(status=result.status, message=result.message, wall_time=result.wall_time,
                        time_reached=result.time_reached, speed=result.speed,
                        finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
@@ -97,10 +105,10 @@ class ResultsWriter:
         cfg = g.create_dataset("config", data=result.config_toml, dtype=_STR)
         cfg.attrs.update(units="", description="this run's resolved configuration (TOML): reruns exactly")
         time = None
-        if "time" in result.datasets:
+        if histories and "time" in result.datasets:
             time = write_series(g, "time", result.datasets["time"])
             time.make_scale("time")
-        for path, series in result.datasets.items():
+        for path, series in (result.datasets.items() if histories else ()):
             if path == "time":
                 continue
             ds = write_series(g, path, series)
@@ -237,11 +245,11 @@ def reattach_dimensions(run_group) -> None:
                 ds.dims[k].attach_scale(group[dim])
 
 
-def write_results(path, results, config_text: str, study: dict | None = None) -> Path:
-    """Write a complete results file with the given runs."""
+def write_results(path, results, config_text: str, study: dict | None = None, histories: bool = True) -> Path:
+    """Write a complete results file with the given runs (``histories`` False: summaries only)."""
     with ResultsWriter(path, config_text, study) as w:
         for r in results:
-            w.add(r)
+            w.add(r, histories)
     return Path(path)
 
 

@@ -142,8 +142,11 @@ def make_executor(workers: int | None, scheduler: str | None):
 
 
 def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], path, executor: Executor | None = None,
-              workers: int | None = None, scheduler: str | None = None, progress: bool = True, post=None) -> dict:
-    """Run every spec not yet in the study file ``path``; returns {name: Result} of the runs done now."""
+              workers: int | None = None, scheduler: str | None = None, progress: bool = True, post=None,
+              histories: str = "all", governing_metric: str = "max_acceleration_en1990") -> dict:
+    """Run every spec not yet in the study file ``path``; returns {name: Result} of the runs done
+    now. ``histories`` "governing": the file keeps the time histories of the governing runs
+    only (StudyStore), and the returned Results hold their summaries (no time histories in memory)."""
     names = [s.name for s in specs]
     if len(set(names)) != len(names):
         raise ValueError("run names must be unique")
@@ -153,17 +156,22 @@ def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], pa
     from bridgetrain import interrupt
 
     with StudyLock(path), interrupt.deferred(finish_run_in_flight=True):
-        results = _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post)
+        results = _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post,
+                              histories, governing_metric)
         if interrupt.stop_after_run():
             raise KeyboardInterrupt   # the finished runs are stored: the CLI says how to resume
         return results
 
 
-def _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post) -> dict:
+def _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post,
+                histories="all", governing_metric="max_acceleration_en1990") -> dict:
+    from dataclasses import replace
+
     from bridgetrain import interrupt
 
     names = [s.name for s in specs]
-    store = StudyStore(path, study, parameters, base.toml, names, {s.name: s.label for s in specs}, planned)
+    store = StudyStore(path, study, parameters, base.toml, names, {s.name: s.label for s in specs}, planned,
+                       histories, governing_metric)
     done = store.finished()
     todo = [s for s in specs if s.name not in done]
     if done:
@@ -186,8 +194,8 @@ def _run_locked(study, parameters, base, specs, path, planned, executor, workers
         for s, (res, exc) in finished:
             if exc is not None:  # a worker died or raised outside the simulation
                 res = _failed(base, s, exc)
-            results[res.name] = res
             store.add(res)
+            results[res.name] = res if histories == "all" else replace(res, datasets={})
             if res.status != "ok":
                 log.warning("run %s failed: %s", res.name, res.message)
             if watcher:

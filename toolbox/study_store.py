@@ -30,9 +30,11 @@ import h5py
 import numpy as np
 
 from bridgetrain.errors import ConfigError
-from bridgetrain.hdf5io import FORMAT, reattach_dimensions, write_series, summary_units, write_header, write_results, write_summary
+from bridgetrain.hdf5io import (FORMAT, SUMMARY_ONLY, reattach_dimensions, summary_units, write_header, write_results,
+                                write_series, write_summary)
 
 _STR = h5py.string_dtype()
+HISTORIES = ("all", "governing")    # what a study keeps of its runs' time histories
 log = logging.getLogger("bridgetrain")
 
 
@@ -40,9 +42,15 @@ class StudyStore:
     """The study file at ``path`` for runs named in ``order`` with labels."""
 
     def __init__(self, path, study: str, parameters: dict, config_text: str, order: list[str], labels: dict,
-                 planned: dict | None = None):
+                 planned: dict | None = None, histories: str = "all", governing_metric: str = "max_acceleration_en1990"):
         """``planned``: {run name: its resolved configuration (TOML)}; a run file left in the run
-        folder is reused only when its stored configuration is the planned one."""
+        folder is reused only when its stored configuration is the planned one. ``histories``:
+        "all" keeps every run's time histories; "governing" those of the governing runs only
+        (``governing_runs``), the others keep their summary, configuration and attributes."""
+        if histories not in HISTORIES:
+            raise ConfigError("--histories", histories, "one of " + ", ".join(HISTORIES))
+        self.histories, self.governing_metric = histories, governing_metric
+        self._cache: dict = {}      # run name -> (summary row, histories kept), read once per file
         self.path = Path(path)
         self.planned = dict(planned or {})
         self.runs_dir = self.path.with_name(self.path.name + ".runs")
@@ -98,17 +106,71 @@ class StudyStore:
         text = text.decode() if isinstance(text, bytes) else str(text)
         return text == self.planned[run_file.stem]
 
+    # --- which runs keep their histories -------------------------------------------
+    def governing_runs(self, rows: dict) -> set:
+        """Names of the governing runs among ``rows`` {name: summary row}: for every metric the
+        run with its largest value over the study, and per label the run with the largest
+        ``governing_metric`` (the run the report shows in detail, and each variant's worst)."""
+        ok = [(name, row) for name, row in rows.items() if row.get("status") == "ok"]
+        keep = set()
+
+        def largest(items, key):
+            values = [(float(row.get(key, np.nan)), name) for name, row in items]
+            values = [(v, name) for v, name in values if np.isfinite(v)]
+            if values:
+                keep.add(max(values, key=lambda vn: vn[0])[1])
+        for key in summary_units():
+            if key != "speed":
+                largest(ok, key)
+        for label in {self.labels.get(name, "") for name, _ in ok}:
+            largest([(n, r) for n, r in ok if self.labels.get(n, "") == label], self.governing_metric)
+        return keep
+
+    def _row(self, name: str, path: Path):
+        if name not in self._cache:
+            with h5py.File(path, "r") as src:
+                row = self._rows([(name, path)])[0]
+                kept = src["runs"][name].attrs.get("histories", "") != SUMMARY_ONLY
+            self._cache[name] = (row, kept)
+        return self._cache[name]
+
+    def _strip(self, name: str, path: Path) -> None:
+        """Rewrite a run file without its time histories (atomically: .partial, then rename)."""
+        partial = path.with_name(path.name + ".partial")
+        with h5py.File(path, "r") as src, h5py.File(partial, "w") as dst:
+            dst.attrs.update(src.attrs)
+            for key in ("config", "summary"):
+                src.copy(src[key], dst)
+            run = dst.create_group("runs").create_group(name)
+            run.attrs.update(src["runs"][name].attrs)
+            run.attrs["histories"] = SUMMARY_ONLY
+            src.copy(src["runs"][name]["config"], run)
+        os.replace(partial, path)
+        self._cache[name] = (self._cache[name][0], False)
+
     # --- writing -----------------------------------------------------------------
     def add(self, result) -> None:
         """Write one finished run atomically, then the index. A run whose results cannot be
         written (an output the file refuses) is recorded as failed, with the reason, and the
-        study goes on: no half-written run file stays."""
+        study goes on: no half-written run file stays. With ``histories`` "governing" the run
+        keeps its time histories only while it governs (a run it displaces is rewritten to its
+        summary first), so that the governing runs' histories are on disk at every moment."""
         from dataclasses import replace
         self.runs_dir.mkdir(exist_ok=True)
         path = self.runs_dir / f"{result.name}.h5"
         study = {"study": self.study, "label": self.labels.get(result.name, "")}
+        keep = True
+        if self.histories == "governing":
+            rows = {name: self._row(name, p)[0] for name, p in self._run_files()}
+            rows[result.name] = {"run": result.name, "status": result.status, **result.summary}
+            governing = self.governing_runs(rows)
+            keep = result.name in governing
+            for name, p in self._run_files():
+                if name != result.name and self._row(name, p)[1] and name not in governing:
+                    self._strip(name, p)
+        self._cache.pop(result.name, None)
         try:
-            write_results(path, [result], result.config_toml, study)
+            write_results(path, [result], result.config_toml, study, histories=keep)
         except (KeyError, ValueError, TypeError) as exc:
             path.unlink(missing_ok=True)
             failed = replace(result, status="failed", message=f"results not written: {exc}", datasets={}, summary={})
@@ -136,7 +198,7 @@ class StudyStore:
 
     def summary(self) -> dict:
         """{metric: array} of the finished runs in run order (plus run, label, status lists)."""
-        rows = self._rows(self._run_files())
+        rows = [self._row(name, p)[0] for name, p in self._run_files()]
         out = {"run": [r["run"] for r in rows], "label": [self.labels.get(r["run"], "") for r in rows],
                "status": [r["status"] for r in rows]}
         for key in summary_units():
@@ -171,7 +233,7 @@ class StudyStore:
                     g[name].attrs["label"] = self.labels.get(name, "")
                 else:
                     g[name] = h5py.ExternalLink(os.path.relpath(path, self.path.parent), f"/runs/{name}")
-            write_summary(f, self._rows(runs), self.labels)
+            write_summary(f, [self._row(name, p)[0] for name, p in runs], self.labels)
             for key, series in (extras or {}).items():
                 write_series(f, f"study/{key}", series)
         os.replace(partial, self.path)

@@ -57,3 +57,27 @@ def test_small_hslm_study_envelope_and_report(tmp_path):
     assert main(["report", str(out), "-o", str(tmp_path / "r.pdf"), "--png", str(png)]) == 0
     names = {p.stem.split("_", 1)[1] for p in png.glob("*.png")}
     assert {"hslm_envelope_vs_speed", "hslm_daf_envelope_vs_speed"} <= names
+
+
+def test_hslm_study_keeps_the_governing_histories_only_and_the_same_results(tmp_path):
+    """--histories governing (the HSLM study's default) against all: the same summary and
+    /study/ results; the governing run of every /study/hslm/governing metric keeps its time
+    histories (identical to the 'all' file's), the other runs their summary only."""
+    args = ["study", "hslm", "--set", 'bridge.preset="benchmark-hslm-15"', "--set", 'bridge.model="modal"', "--set", "nonlinear.friction=false",
+            "--trains", "A1,A4", "--speeds", "200:300:50", "--workers", "1", "-q"]
+    assert main([*args, "-o", str(tmp_path / "gov.h5")]) == 0
+    assert main([*args, "--histories", "all", "-o", str(tmp_path / "all.h5")]) == 0
+    with open_results(tmp_path / "gov.h5") as g, open_results(tmp_path / "all.h5") as a:
+        for key in a["summary"]:
+            if a["summary"][key].dtype.kind == "f":
+                np.testing.assert_array_equal(g["summary"][key][()], a["summary"][key][()])
+        kept = {n for n in g["runs"] if "time" in g["runs"][n]}
+        assert len(g["runs"]) == 6 and set(a["runs"]) == set(g["runs"]) and 1 <= len(kept) < 6
+        for metric, gov in g["study/hslm/governing"].items():
+            np.testing.assert_array_equal(gov[()], a["study/hslm/governing"][metric][()])
+            run = f"{gov.attrs['train']}_v{float(gov.attrs['speed']) * 3.6:05.1f}kmh"
+            assert run in kept, metric
+            np.testing.assert_array_equal(g["runs"][run]["bridge/midspan/displacement"][()],
+                                          a["runs"][run]["bridge/midspan/displacement"][()])
+        for name in set(g["runs"]) - kept:
+            assert g["runs"][name].attrs["histories"].startswith("summary only") and "config" in g["runs"][name]

@@ -1,0 +1,97 @@
+"""Benchmark (issue 13, goal 1): R1 (10 loaded 12-132 wagons, 33.6 m span, 80 km/h) linear and
+with every nonlinear element (friction, clearances, S1002 with spin), whole run on one core:
+wall / simulated time, the share of the per-step Python updates, Newton iterations per step,
+Jacobian updates, Exudyn's memory allocations per step (its InfoStat counters: the index-list
+rebuilds when contact markers move to the next segment, and the rest); then the step study:
+EN deck acceleration, max wheel unloading dQ/Q and max deflection at the default step against
+half of it (goal: within 2 %), with the wall-time ratio of the two in the same run.
+
+Run:  python bench/bench_r1.py [--quick]   (--quick: linear only, 2 s simulated, no step study)
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+import bridgetrain as bt
+from bridgetrain.result import Result
+from bridgetrain.simulation import Simulation
+from bridgetrain.system import System
+
+NONLINEAR = {"friction": True, "clearances": True, "wheel_profile": "S1002"}
+KEYS = ("max_acceleration_en1990", "max_wheel_unloading", "max_deflection")
+
+
+def allocations() -> int:
+    """Exudyn's count of new arrays/vectors/matrices so far (what its solver's warning checks)."""
+    import exudyn as exu
+    return int(max(np.asarray(exu.special.InfoStat(False))[[0, 2, 4]]))
+
+
+def run(nonlinear: bool, h: float | None = None, end_time: float = 0.0) -> dict:
+    raw = {"train": {"kind": "freight", "wagons": 10, "wagon": "12-132-loaded"}, "motion": {"speed": "80 km/h"},
+           "solver": {"end_time": end_time}}
+    if nonlinear:
+        raw["nonlinear"] = NONLINEAR
+    if h:
+        raw["solver"]["time_step"] = h
+    case = bt.Case.from_dict(raw)
+    sim = Simulation(case)
+    spent = {"python": 0.0, "rebuild_alloc": 0}
+    pre_step, finish = sim.pre_step, System.finish_step
+
+    def timed_pre_step(t):
+        t0 = time.perf_counter()
+        pre_step(t)
+        spent["python"] += time.perf_counter() - t0
+    sim.pre_step = timed_pre_step
+
+    def counted_finish(self):
+        a0 = allocations()
+        out = finish(self)
+        spent["rebuild_alloc"] += allocations() - a0
+        return out
+    System.finish_step = counted_finish
+    result = Result(name="r1", config_toml=case.toml, speed=case.speed)
+    a0 = allocations()
+    t0 = time.perf_counter()
+    try:
+        sim.run(result)
+    finally:
+        System.finish_step = finish
+    wall = time.perf_counter() - t0
+    st = result.solver_stats
+    steps = max(st["steps"], 1)
+    return {"h": case.config["solver"]["time_step"], "wall": wall, "sim": float(result["time"][-1]),
+            "python": spent["python"], "newton": st["newton_iterations"] / steps, "jac": st["jacobian_updates"],
+            "alloc": (allocations() - a0) / steps, "rebuild": spent["rebuild_alloc"] / steps,
+            "warned": any("memory allocations" in m for m in result.solver_messages),
+            **{k: float(result.summary[k]) for k in KEYS}}
+
+
+def show(name: str, r: dict) -> None:
+    print(f"{name:10s} h {r['h']:.1e} s: wall {r['wall']:6.1f} s for {r['sim']:.2f} s simulated = {r['wall'] / r['sim']:.2f} x "
+          f"real time; per-step Python {r['python'] / r['wall']:.0%} of the wall; Newton {r['newton']:.2f}/step, "
+          f"{r['jac']} Jacobian updates; Exudyn allocations {r['alloc']:.0f}/step ({r['rebuild']:.0f} from index-list "
+          f"rebuilds); solver warning: {'yes' if r['warned'] else 'no'}", flush=True)
+
+
+def main() -> None:
+    quick = "--quick" in sys.argv
+    variants = {"linear": False} if quick else {"linear": False, "nonlinear": True}
+    for name, nonlinear in variants.items():
+        base = run(nonlinear, end_time=2.0 if quick else 0.0)
+        show(name, base)
+        if quick:
+            continue
+        half = run(nonlinear, h=0.5 * base["h"])
+        show(name, half)
+        print("  step study, default vs half step: " + ", ".join(f"{k} {base[k]:.5g} vs {half[k]:.5g} "
+                                                              f"({base[k] / half[k] - 1:+.2%})" for k in KEYS)
+              + f"; wall ratio half/default {half['wall'] / base['wall']:.2f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,89 @@
+"""A study that keeps the time histories of its governing runs only (--histories governing):
+at every moment the run files on disk hold the histories of the runs that govern so far (for
+every metric the run with its largest value, per label the largest governing metric) and only
+those; the others keep summary, configuration and attributes; the finished file's summary is
+the same as with every history kept; a resumed study refuses another choice."""
+from __future__ import annotations
+
+import h5py
+import numpy as np
+import pytest
+
+import bridgetrain as bt
+from bridgetrain import runner, studies
+from bridgetrain.catalogue import series
+from bridgetrain.errors import ConfigError
+from bridgetrain.hdf5io import SUMMARY_ONLY
+from bridgetrain.result import Result
+from bridgetrain.runner import RunSpec, run_study
+from bridgetrain.study_store import StudyStore
+
+CASE = bt.Case.from_dict({"solver": {"end_time": 0.1}})
+# deflection peaks at r2, acceleration at r4, EN acceleration of label "b" at r3 (label "a": r2)
+VALUES = {"r0": (1.0, 0.2, 0.1), "r1": (2.0, 0.1, 0.3), "r2": (5.0, 0.3, 0.4), "r3": (3.0, 0.2, 0.2),
+          "r4": (4.0, 0.9, 0.1)}
+LABELS = {"r0": "a", "r1": "a", "r2": "a", "r3": "b", "r4": "b"}
+
+
+def fake(name: str) -> Result:
+    d, a, en = VALUES[name]
+    r = Result(name, CASE.toml, 20.0)
+    r.datasets["time"] = series("time", np.linspace(0.0, 0.1, 5))
+    r.datasets["bridge/midspan/displacement"] = series("bridge/midspan/displacement", np.full((5, 3), -d))
+    r.summary = {"max_deflection": d, "max_acceleration": a, "max_acceleration_en1990": en}
+    return r
+
+
+def kept_on_disk(store: StudyStore) -> set:
+    out = set()
+    for name, path in store._run_files():
+        with h5py.File(path, "r") as f:
+            run = f["runs"][name]
+            has = "time" in run
+            assert has == (run.attrs.get("histories", "") != SUMMARY_ONLY)
+            assert "config" in run and f["summary/max_deflection"].shape == (1,)
+            out |= {name} if has else set()
+    return out
+
+
+def test_the_governing_runs_and_only_they_keep_histories_at_every_moment(tmp_path):
+    names = list(VALUES)
+    store = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, names, LABELS, histories="governing")
+    expected_after = [{"r0"}, {"r1", "r0"}, {"r2"}, {"r2", "r3"}, {"r2", "r3", "r4"}]
+    # r0: every max; r1: deflection and EN (label a), r0 still the acceleration; r2 displaces both;
+    # r3: label b's EN; r4: the acceleration, while r3 keeps label b's EN (0.2 > 0.1)
+    for name, want in zip(names, expected_after):
+        store.add(fake(name))
+        assert kept_on_disk(store) == want, name
+    store.finish()
+    with h5py.File(tmp_path / "s.h5", "r") as f:
+        assert {n for n in f["runs"] if "time" in f["runs"][n]} == {"r2", "r3", "r4"}
+        np.testing.assert_array_equal(f["summary/max_deflection"][()], [v[0] for v in VALUES.values()])
+        assert f["runs/r2/bridge/midspan/displacement"][0, 2] == -5.0
+        assert f["runs/r1"].attrs["histories"] == SUMMARY_ONLY and f["runs/r1"].attrs["status"] == "ok"
+
+
+def test_all_keeps_every_history(tmp_path):
+    store = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, list(VALUES), LABELS)
+    for name in VALUES:
+        store.add(fake(name))
+    assert kept_on_disk(store) == set(VALUES)
+
+
+def test_a_bad_choice_is_refused_before_anything(tmp_path):
+    with pytest.raises(ConfigError, match="--histories"):
+        studies.run("resonance", CASE, tmp_path / "x.h5", {"speeds": [20.0]}, histories="some")
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_resumed_study_keeps_its_choice(tmp_path, monkeypatch):
+    def execute(spec):
+        _, s, _ = spec
+        return fake(s.name)
+    monkeypatch.setattr(runner, "execute", execute)
+    specs = [RunSpec(n, LABELS[n], {"motion.speed": 20.0 + k}) for k, n in enumerate(VALUES)]
+    results = run_study("t", {"histories": "governing"}, CASE, specs, tmp_path / "s.h5", workers=1, progress=False,
+                        histories="governing")
+    assert all(not r.datasets for r in results.values())     # summaries only in memory
+    with pytest.raises(ConfigError, match="other parameters"):
+        run_study("t", {}, CASE, specs, tmp_path / "s.h5", workers=1, progress=False)

@@ -5,7 +5,7 @@ span for the trains of ``--trains`` (default A1, A5, A10; ``--all`` every train)
 crossing and in total, the peak EN deck acceleration and deflection of each train over the
 speeds and their modal / segment difference, all measured in this run.
 
-Run:  python bench/bench_hslm.py [--all] [--study]   (--study: also time ``bridgetrain study hslm``
+Run:  python bench/bench_hslm.py [--all] [--study | --study-only]   (--study: also time ``bridgetrain study hslm``
       with the modal span, one worker, results written to a temporary folder)
 """
 from __future__ import annotations
@@ -56,14 +56,26 @@ def main() -> None:
     print(f"\nmodal envelope: largest EN deck acceleration {modal[gov]['max_acceleration_en1990']:.3f} m/s2 ({gov}), "
           f"largest deflection {max(m['max_deflection'] for m in modal.values()) * 1e3:.2f} mm")
     if "--study" in sys.argv:
+        study_command()
+
+
+def study_command() -> None:
+    """The same 290 crossings through ``bridgetrain study hslm`` as a user runs it (one worker,
+    the HDF5 file written): keeping the governing runs' histories (the study's default) and all."""
+    for histories in ("governing", "all"):
         with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / "hslm.h5"
             t0 = time.perf_counter()
             subprocess.run([sys.executable, "-m", "bridgetrain.cli", "study", "hslm", "--set",
                             'bridge.preset="benchmark-hslm-15"', "--set", 'bridge.model="modal"', "--set",
-                            "nonlinear.friction=false", "--speeds",
-                            "140:420:10", "--workers", "1", "-q", "-o", str(Path(tmp) / "hslm.h5")], check=True)
-            print(f"bridgetrain study hslm (modal, 1 worker, HDF5 written): {time.perf_counter() - t0:.1f} s")
+                            "nonlinear.friction=false", "--speeds", "140:420:10", "--histories", histories,
+                            "--workers", "1", "-q", "-o", str(out)], check=True)
+            print(f"bridgetrain study hslm --histories {histories} (modal, 1 worker, 290 crossings, HDF5 written): "
+                  f"{time.perf_counter() - t0:.1f} s, file {out.stat().st_size / 1e6:.0f} MB", flush=True)
 
 
 if __name__ == "__main__":
-    main()
+    if "--study-only" in sys.argv:
+        study_command()
+    else:
+        main()

@@ -20,9 +20,12 @@ def add_equivalent_loads(geometry, x, y, z, force, forces, moments) -> None:
     ``forces``/``moments`` (N, 3) as their statically equivalent force and moment M = r x F at the
     reference point of the segment carrying each x (r from that point)."""
     seg = geometry.segment_of(x)
-    r = np.column_stack([x - geometry.x_ref[seg], np.broadcast_to(y, x.shape), np.broadcast_to(z, x.shape)])
-    np.add.at(forces, seg, force)
-    np.add.at(moments, seg, np.cross(r, force))
+    rx, ry, rz = x - geometry.x_ref[seg], np.broadcast_to(y, x.shape), np.broadcast_to(z, x.shape)
+    fx, fy, fz = force[:, 0], force[:, 1], force[:, 2]
+    n = forces.shape[0]     # sums per segment in input order, as np.add.at (bincount: one pass each)
+    for k, (f, m) in enumerate(((fx, ry * fz - rz * fy), (fy, rz * fx - rx * fz), (fz, rx * fy - ry * fx))):
+        forces[:, k] += np.bincount(seg, f, n)
+        moments[:, k] += np.bincount(seg, m, n)
 
 
 def segment_loads(x_axles: np.ndarray, loads: np.ndarray, geometry, eccentricity: float = 0.0):

@@ -163,7 +163,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "motion": {k.name: k for k in [
         _k("speed", "speed", 80 / 3.6, "m s-1", "initial speed of the train", 0.0, 150.0, True),
         _k("acceleration", "float", 0.0, "m s-2", "constant acceleration, negative = braking", -20.0, 20.0),
-        _k("start_position", "float", 0.0, "m", "x of the first axle at t = 0 (0 = entering the span)", -1e4, 1e4),
+        _k("start_position", "float", None, "m", "x of the first axle at t = 0; default 0 (entering the span), for "
+           "freight trains -10 m: a run-in, so that setting the train in motion from its static equilibrium is over "
+           "before its first axle loads the deck", -1e4, 1e4),
         _k("driving", "choice", "prescribed", doc="longitudinal motion: 'prescribed' (speed profile of speed/acceleration) "
            "or 'forces' (multibody trains: free longitudinal dynamics under [braking] and [traction])",
            choices=("prescribed", "forces")),
@@ -199,6 +201,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
 
 
 MULTIBODY_KINDS = ("sprung-mass", "freight", "wheelset")
+# m, default start of a freight train before the span. Set in motion from its static equilibrium at
+# rest, the train gets a start shock that, with the first axle at the span entry, rings the deck
+# for the whole crossing (R1 at 40 km/h: EN acceleration +35 % starting at 0, the same within 0.2 %
+# from -5, -10 and -20 m; 2 wagons at 80 km/h +8 % and time-step dependent; bench/bench_r1.py)
+FREIGHT_RUN_IN = -10.0
 
 
 def _convert(section: str, key: Key, value):
@@ -394,6 +401,8 @@ def resolve(raw: dict) -> dict:
         if section == "bridge":
             _check_girder(out, raw.get("bridge", {}))
     trains.resolve_axles(resolved["train"])  # fills axle_positions/axle_loads, checks consistency
+    if resolved["motion"]["start_position"] is None:
+        resolved["motion"]["start_position"] = FREIGHT_RUN_IN if resolved["train"]["kind"] == "freight" else 0.0
     if resolved["solver"]["time_step"] is None:
         multibody = resolved["train"]["kind"] in MULTIBODY_KINDS
         # the modal span integrates exactly: its step only samples the moving load, 2 ms (peaks

@@ -145,8 +145,9 @@ def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], pa
               workers: int | None = None, scheduler: str | None = None, progress: bool = True, post=None,
               histories: str = "all", governing_metric: str = "max_acceleration_en1990") -> dict:
     """Run every spec not yet in the study file ``path``; returns {name: Result} of the runs done
-    now. ``histories`` "governing": the file keeps the time histories of the governing runs
-    only (StudyStore), and the returned Results hold their summaries (no time histories in memory)."""
+    now, each with its status, message, summary and statistics but not its time histories (they
+    are in the file: a study's memory does not grow with its runs). ``histories`` "governing":
+    the file keeps the time histories of the governing runs only (StudyStore)."""
     names = [s.name for s in specs]
     if len(set(names)) != len(names):
         raise ValueError("run names must be unique")
@@ -195,7 +196,7 @@ def _run_locked(study, parameters, base, specs, path, planned, executor, workers
             if exc is not None:  # a worker died or raised outside the simulation
                 res = _failed(base, s, exc)
             store.add(res)
-            results[res.name] = res if histories == "all" else replace(res, datasets={})
+            results[res.name] = replace(res, datasets={})
             if res.status != "ok":
                 log.warning("run %s failed: %s", res.name, res.message)
             if watcher:

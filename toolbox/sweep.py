@@ -37,7 +37,8 @@ def sweep(case: Case, speeds, path, executor: Executor | None = None, workers: i
           progress: bool = True, scheduler: str | None = None) -> list:
     """Run ``case`` at every speed [m s-1] into the study file ``path`` (the "sweep" study of
     bridgetrain.studies: validated up front, resumable, one atomic file per finished run).
-    Returns the Results run now, in speed order (runs already in the file are skipped)."""
+    Returns the Results run now (status, summary; time histories are in the file), in speed
+    order (runs already in the file are skipped)."""
     from bridgetrain import studies
     from bridgetrain.runner import run_study
 

@@ -36,9 +36,12 @@ def test_nonlinear_vs_linear_r1():
     # below +20 % the wedges no longer stick (or the stand-in changed): look before relaxing the bound
     ratio = nonlinear.summary["max_acceleration_en1990"] / linear.summary["max_acceleration_en1990"]
     assert 1.2 < ratio < 3.0, ratio
-    # the stiff stuck suspension keeps the wheel loads steadier on a smooth track (measured -22 %)
+    # wheel unloading on a smooth track: the profile law's varying contact geometry and the clearances
+    # add load variation, the stuck wedges' stiffer suspension takes some away (measured +20 %; the
+    # -22 % measured before the rail-point fix compared with a linear dQ/Q biased +31 % by the
+    # rail points lagging v h behind the wheels): outside 0.8..1.6 one of them changed, look first
     ratio = nonlinear.summary["max_wheel_unloading"] / linear.summary["max_wheel_unloading"]
-    assert 0.5 < ratio < 1.0, ratio
+    assert 0.8 < ratio < 1.6, ratio
     # no running resistance is modelled: at constant speed the wagons behind the driven first one
     # coast inside the coupler slack, so the slack couplers stay unloaded (the linear ones carry
     # the small oscillations of the train, some kN)

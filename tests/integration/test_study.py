@@ -87,7 +87,8 @@ def test_braking_and_accelerating_studies(tmp_path, name, options):
     import bridgetrain as bt
     from bridgetrain import studies
 
-    case = bt.Case.from_dict({"train": {"kind": "freight", "wagons": 1}, "motion": {"speed": "30 km/h"},
+    # start at the span (not the freight run-in of -10 m): the brake applied at 5 m is reached in 0.6 s
+    case = bt.Case.from_dict({"train": {"kind": "freight", "wagons": 1}, "motion": {"speed": "30 km/h", "start_position": 0.0},
                               "solver": {"end_time": 1.5}})
     out = tmp_path / f"{name}.h5"
     results = studies.run(name, case, out, {**options, "variants": ["linear"]}, workers=1, progress=False)

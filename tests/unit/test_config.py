@@ -83,8 +83,9 @@ def test_overrides_and_with_changes():
 
 def test_end_time_covers_the_crossing():
     case = bt.Case.default()
-    L, last = case.span.length, case.axle_positions[-1]
-    assert case.end_time() == pytest.approx((L + last) / case.speed + 0.5)
+    L, last, x0 = case.span.length, case.axle_positions[-1], case.config["motion"]["start_position"]
+    assert x0 == -10.0      # a freight train's run-in
+    assert case.end_time() == pytest.approx((L + last - x0) / case.speed + 0.5)
     braking = case.with_changes({"motion.acceleration": -1.0, "motion.speed": 5.0})
     assert braking.end_time() == pytest.approx(5.0 + 0.5)  # stops after 12.5 m at t = 5 s
 

@@ -252,16 +252,17 @@ class WheelRailContact(Component):
         moving = (body != self.ground) | (body != self.creep_body) | (self.irregularity is not None)
         if self.rail_line is not None:
             moving |= (xs > -self.rail_line.reach) & (xs < self.length + self.rail_line.reach)
-        for k in np.flatnonzero(moving):
+        moving = np.flatnonzero(moving)
+        for k in moving[body[moving] != self.creep_body[moving]]:
             ws = self.wheelsets[k]
-            if body[k] != self.creep_body[k]:
-                system.retarget(ws.rail_marker, int(body[k]))
-                for flange in ws.flanges:
-                    system.retarget(flange.marker, int(body[k]), int(self.vehicles.bodies[ws.body]))
-                self.creep_body[k] = body[k]
-            system.move_point(ws.rail_marker, local[k], None)
+            system.retarget(ws.rail_marker, int(body[k]))
             for flange in ws.flanges:
-                system.move_point(flange.marker, local[k], 0)
+                system.retarget(flange.marker, int(body[k]), int(self.vehicles.bodies[ws.body]))
+            self.creep_body[k] = body[k]
+        system.move_points([self.wheelsets[k].rail_marker for k in moving], local[moving], None)
+        flanges = [(flange.marker, k) for k in moving for flange in self.wheelsets[k].flanges]
+        if flanges:
+            system.move_points([m for m, _ in flanges], local[[k for _, k in flanges]], 0)
 
     def static_wheel_loads(self) -> np.ndarray:
         """Normal force Q [N] of every wheel at the static equilibrium (after_static)."""
@@ -585,10 +586,10 @@ class RailProfileDamping(Component):
         active = (f != 0.0) | (fx != 0.0)
         write = np.flatnonzero(active | self.written)
         self.written = active
-        for k in write:
-            w = contact.wheels[k]
-            if w.damping_load is not None:
-                system.set_load(w.damping_load, [float(fx[k]), 0.0, float(f[k])])
+        write = [k for k in write if contact.wheels[k].damping_load is not None]
+        if write:
+            system.set_loads([contact.wheels[k].damping_load for k in write],
+                             np.column_stack([fx[write], np.zeros(len(write)), f[write]]))
         y = contact.wheel_rail_y + contact.ecc
         zero = np.zeros_like(f)
         if contact.rail_line is not None and contact.wheel_rows is not None:   # down on the rail, spread by it

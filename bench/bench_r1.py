@@ -67,7 +67,7 @@ def run(nonlinear: bool, h: float | None = None, end_time: float = 0.0) -> dict:
     return {"h": case.config["solver"]["time_step"], "wall": wall, "sim": float(result["time"][-1]),
             "python": spent["python"], "newton": st["newton_iterations"] / steps, "jac": st["jacobian_updates"],
             "alloc": (allocations() - a0) / steps, "rebuild": spent["rebuild_alloc"] / steps,
-            "warned": any("memory allocations" in m for m in result.solver_messages),
+            "warned": any("memory allocations" in m for m in sim.system.messages),
             **{k: float(result.summary[k]) for k in KEYS}}
 
 

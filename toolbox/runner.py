@@ -205,6 +205,15 @@ def _run_locked(study, parameters, base, specs, path, planned, executor, workers
             if interrupt.stop_after_run() and not inline:   # Ctrl-C: the runs in flight finish, no new ones
                 for fut in futures:
                     fut.cancel()
+        # --histories governing after a kill: the governing runs of the earlier session lost their
+        # held histories; run them again (in this process: a few runs) to store them
+        missing = set() if interrupt.stop_after_run() else set(store.missing_histories())
+        for s in (s for s in specs if s.name in missing):
+            res, exc = _outcome(lambda s=s: execute((base.toml, s, False)))
+            if exc is None and res.ok:
+                store.add_histories(res)
+            else:
+                log.warning("run %s: its time histories could not be made again: %s", s.name, exc or res.message)
     finally:
         if watcher:
             watcher.stop()

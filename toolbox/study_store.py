@@ -24,6 +24,7 @@ import json
 import logging
 import os
 import shutil
+import time
 from pathlib import Path
 
 import h5py
@@ -35,6 +36,7 @@ from bridgetrain.hdf5io import (FORMAT, SUMMARY_ONLY, reattach_dimensions, summa
 
 _STR = h5py.string_dtype()
 HISTORIES = ("all", "governing")    # what a study keeps of its runs' time histories
+INDEX_INTERVAL = 1.0                # s, the least time between two rewrites of the index during a study
 log = logging.getLogger("bridgetrain")
 
 
@@ -51,6 +53,8 @@ class StudyStore:
             raise ConfigError("--histories", histories, "one of " + ", ".join(HISTORIES))
         self.histories, self.governing_metric = histories, governing_metric
         self._cache: dict = {}      # run name -> (summary row, histories kept), read once per file
+        self._held: dict = {}       # governing runs of this session whose histories are written at finish
+        self._last_index = -np.inf  # time.monotonic() of the last index rewrite
         self.path = Path(path)
         self.planned = dict(planned or {})
         self.runs_dir = self.path.with_name(self.path.name + ".runs")
@@ -150,36 +154,74 @@ class StudyStore:
 
     # --- writing -----------------------------------------------------------------
     def add(self, result) -> None:
-        """Write one finished run atomically, then the index. A run whose results cannot be
-        written (an output the file refuses) is recorded as failed, with the reason, and the
-        study goes on: no half-written run file stays. With ``histories`` "governing" the run
-        keeps its time histories only while it governs (a run it displaces is rewritten to its
-        summary first), so that the governing runs' histories are on disk at every moment."""
-        from dataclasses import replace
+        """Write one finished run atomically, then the index (at most once a second: the run
+        files are what a resume reads; ``finish`` always writes it). A run whose results cannot
+        be written (an output the file refuses) is recorded as failed, with the reason, and the
+        study goes on: no half-written run file stays. With ``histories`` "governing" every run
+        is written with its summary (configuration, attributes) at once, and the Results of the
+        runs governing so far are held (at most one per metric and label) until ``finish``
+        writes their histories; after a kill, ``missing_histories`` names the governing runs to
+        run again for them (a run reruns exactly from its stored configuration)."""
         self.runs_dir.mkdir(exist_ok=True)
         path = self.runs_dir / f"{result.name}.h5"
-        study = {"study": self.study, "label": self.labels.get(result.name, "")}
         keep = True
         if self.histories == "governing":
             rows = {name: self._row(name, p)[0] for name, p in self._run_files()}
             rows[result.name] = {"run": result.name, "status": result.status, **result.summary}
             governing = self.governing_runs(rows)
-            keep = result.name in governing
-            for name, p in self._run_files():
-                if name != result.name and self._row(name, p)[1] and name not in governing:
-                    self._strip(name, p)
+            self._held = {n: r for n, r in self._held.items() if n in governing}
+            if result.name in governing and result.ok:
+                self._held[result.name] = result
+            keep = False
+        self._cache.pop(result.name, None)
+        self._write_run(path, result, keep)
+        if time.monotonic() - self._last_index >= INDEX_INTERVAL:
+            self._write_file(copy=False)
+
+    def _write_run(self, path: Path, result, histories: bool) -> None:
+        from dataclasses import replace
+        study = {"study": self.study, "label": self.labels.get(result.name, "")}
         self._cache.pop(result.name, None)
         try:
-            write_results(path, [result], result.config_toml, study, histories=keep)
+            write_results(path, [result], result.config_toml, study, histories=histories)
         except (KeyError, ValueError, TypeError) as exc:
             path.unlink(missing_ok=True)
             failed = replace(result, status="failed", message=f"results not written: {exc}", datasets={}, summary={})
             write_results(path, [failed], result.config_toml, study)
-        self._write_file(copy=False)
+
+    def add_histories(self, result) -> None:
+        """Write a governing run again with its time histories (a rerun of a run whose held
+        Result a kill lost; ``missing_histories``)."""
+        self._write_run(self.runs_dir / f"{result.name}.h5", result, True)
+
+    def missing_histories(self) -> list[str]:
+        """Governing runs (of every finished run) stored without their histories and not held."""
+        if self.histories != "governing":
+            return []
+        files = dict(self._run_files())
+        governing = self.governing_runs({name: self._row(name, p)[0] for name, p in files.items()})
+        return [n for n in self.order if n in governing and n not in self._held and not self._row(n, files[n])[1]]
+
+    def _settle_histories(self) -> None:
+        """Governing mode: the held Results' histories written, the runs that no longer govern
+        (full files of an earlier session) rewritten to their summaries."""
+        if self.histories != "governing":
+            return
+        files = dict(self._run_files())
+        governing = self.governing_runs({name: self._row(name, p)[0] for name, p in files.items()})
+        for name, result in self._held.items():
+            if name in files:
+                self._write_run(files[name], result, True)
+        self._held = {}
+        for name, p in files.items():
+            if name not in governing and self._row(name, p)[1]:
+                self._strip(name, p)
 
     def finish(self, post=None) -> Path:
         """All runs done (or the study stopped): one self-contained file if every run is there,
         with the study-level results of ``post(summary)`` ({path: Series}) under /study/."""
+        if self.runs_dir.is_dir():
+            self._settle_histories()
         done = self.finished()
         if self.check():
             shutil.rmtree(self.runs_dir, ignore_errors=True)
@@ -237,3 +279,4 @@ class StudyStore:
             for key, series in (extras or {}).items():
                 write_series(f, f"study/{key}", series)
         os.replace(partial, self.path)
+        self._last_index = time.monotonic()

@@ -1,8 +1,10 @@
 """A study that keeps the time histories of its governing runs only (--histories governing):
-at every moment the run files on disk hold the histories of the runs that govern so far (for
-every metric the run with its largest value, per label the largest governing metric) and only
-those; the others keep summary, configuration and attributes; the finished file's summary is
-the same as with every history kept; a resumed study refuses another choice."""
+every run is on disk with its summary at once; the Results of the runs governing so far (for
+every metric the run with its largest value, per label the largest governing metric) are held
+and written with their histories at the end, and only they; after a kill the governing runs whose
+held histories were lost are named (to run again) and earlier full files that no longer govern
+are stripped; the finished file's summary is the same as with every history kept; a resumed
+study refuses another choice."""
 from __future__ import annotations
 
 import h5py
@@ -46,7 +48,7 @@ def kept_on_disk(store: StudyStore) -> set:
     return out
 
 
-def test_the_governing_runs_and_only_they_keep_histories_at_every_moment(tmp_path):
+def test_the_governing_runs_and_only_they_keep_histories(tmp_path):
     names = list(VALUES)
     store = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, names, LABELS, histories="governing")
     expected_after = [{"r0"}, {"r1", "r0"}, {"r2"}, {"r2", "r3"}, {"r2", "r3", "r4"}]
@@ -54,13 +56,34 @@ def test_the_governing_runs_and_only_they_keep_histories_at_every_moment(tmp_pat
     # r3: label b's EN; r4: the acceleration, while r3 keeps label b's EN (0.2 > 0.1)
     for name, want in zip(names, expected_after):
         store.add(fake(name))
-        assert kept_on_disk(store) == want, name
+        assert set(store._held) == want, name           # held in memory (at most one per metric and label)
+        assert kept_on_disk(store) == set()             # every run on disk at once, with its summary
     store.finish()
     with h5py.File(tmp_path / "s.h5", "r") as f:
         assert {n for n in f["runs"] if "time" in f["runs"][n]} == {"r2", "r3", "r4"}
         np.testing.assert_array_equal(f["summary/max_deflection"][()], [v[0] for v in VALUES.values()])
         assert f["runs/r2/bridge/midspan/displacement"][0, 2] == -5.0
         assert f["runs/r1"].attrs["histories"] == SUMMARY_ONLY and f["runs/r1"].attrs["status"] == "ok"
+
+
+def test_after_a_kill_the_lost_governing_histories_are_named_and_stale_ones_stripped(tmp_path):
+    names = list(VALUES)
+    first = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, names, LABELS, histories="governing")
+    first.add(fake("r0"))
+    first.add(fake("r1"))
+    first.finish()                      # stopped (Ctrl-C): the held r0, r1 are written with histories
+    assert kept_on_disk(first) == {"r0", "r1"}
+    first.add(fake("r2"))               # then killed: r2's held histories are lost
+    second = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, names, LABELS, histories="governing")
+    assert second.finished() == {"r0", "r1", "r2"} and second.missing_histories() == ["r2"]
+    second.add(fake("r3"))
+    second.add(fake("r4"))
+    assert second.missing_histories() == ["r2"]       # r3, r4 held
+    second.add_histories(fake("r2"))                  # the runner's rerun
+    assert second.missing_histories() == []
+    second.finish()
+    with h5py.File(tmp_path / "s.h5", "r") as f:      # r0, r1 no longer govern: stripped
+        assert f.attrs["complete"] and {n for n in f["runs"] if "time" in f["runs"][n]} == {"r2", "r3", "r4"}
 
 
 def test_all_keeps_every_history(tmp_path):
@@ -87,3 +110,21 @@ def test_a_resumed_study_keeps_its_choice(tmp_path, monkeypatch):
     assert all(not r.datasets for r in results.values())     # summaries only in memory
     with pytest.raises(ConfigError, match="other parameters"):
         run_study("t", {}, CASE, specs, tmp_path / "s.h5", workers=1, progress=False)
+
+
+def test_the_runner_runs_the_lost_governing_runs_again(tmp_path, monkeypatch):
+    calls = []
+
+    def execute(spec):
+        calls.append(spec[1].name)
+        return fake(spec[1].name)
+    monkeypatch.setattr(runner, "execute", execute)
+    specs = [RunSpec(n, LABELS[n], {}) for n in VALUES]
+    path = tmp_path / "s.h5"
+    killed = StudyStore(path, "t", {"histories": "governing"}, CASE.toml, list(VALUES), LABELS, histories="governing")
+    for name in ("r0", "r1", "r2"):      # a session killed after three runs: no finish
+        killed.add(fake(name))
+    run_study("t", {"histories": "governing"}, CASE, specs, path, workers=1, progress=False, histories="governing")
+    assert calls == ["r3", "r4", "r2"]   # the two left, then r2 again for its histories
+    with h5py.File(path, "r") as f:
+        assert f.attrs["complete"] and {n for n in f["runs"] if "time" in f["runs"][n]} == {"r2", "r3", "r4"}

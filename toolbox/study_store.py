@@ -164,7 +164,6 @@ class StudyStore:
         run again for them (a run reruns exactly from its stored configuration)."""
         self.runs_dir.mkdir(exist_ok=True)
         path = self.runs_dir / f"{result.name}.h5"
-        keep = True
         if self.histories == "governing":
             rows = {name: self._row(name, p)[0] for name, p in self._run_files()}
             rows[result.name] = {"run": result.name, "status": result.status, **result.summary}
@@ -172,9 +171,7 @@ class StudyStore:
             self._held = {n: r for n, r in self._held.items() if n in governing}
             if result.name in governing and result.ok:
                 self._held[result.name] = result
-            keep = False
-        self._cache.pop(result.name, None)
-        self._write_run(path, result, keep)
+        self._write_run(path, result, self.histories == "all")
         if time.monotonic() - self._last_index >= INDEX_INTERVAL:
             self._write_file(copy=False)
 

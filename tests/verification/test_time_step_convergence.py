@@ -3,9 +3,9 @@ default span at 80 km/h from its run-in, at the default 1 ms step against 0.5 ms
 reference: the same model at half the step (the implicit integrator is second-order accurate, so
 the 1 ms error is about 4/3 of the difference). Tolerances: the issue's accuracy goal, 2 % for the
 EN deck acceleration and the wheel unloading, and 0.1 % for the deck deflection (quasi-static,
-converged far below it: measured +0.00 %). Measured: EN acceleration and dQ/Q within 0.1 %.
+converged far below it: measured +0.00 %). Measured: EN acceleration +0.006 %, dQ/Q +0.017 %, deflection +0.001 %.
 Before the rail-side contact points were placed at the end-of-step x (they lagged v h behind the
-wheels), dQ/Q was +34 % at 1 ms against 0.5 ms on two wagons: this test fails then."""
+wheels), dQ/Q was +19 % at 1 ms against 0.5 ms here: this test fails then."""
 from __future__ import annotations
 
 import pytest

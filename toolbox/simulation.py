@@ -121,6 +121,7 @@ def run(case: Case, name: str = "run", progress=None) -> Result:
         result.status, result.message, result.time_reached = "failed", str(exc), exc.time_reached
     finally:
         result.solver_messages = list(simulation.system.messages)
+        simulation.system.close()      # the outputs are numpy copies: the system's memory is freed now
     result.wall_time = _time.perf_counter() - start
     return result
 

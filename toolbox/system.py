@@ -416,6 +416,14 @@ class System:
             return True
         self.mbs.SetPreStepUserFunction(pre_step)
 
+    def close(self) -> None:
+        """Release Exudyn's system and what it stored (sensor histories...). Needed: the pre-step
+        function Exudyn holds refers back to this object, a cycle through C++ the garbage collector
+        cannot break, so every run's system stayed in memory (measured: +50 MB per 3-wagon run,
+        a study worker at 7 GB after 21 R1 runs). The system is unusable afterwards."""
+        self.mbs.SetPreStepUserFunction(0)
+        self._container.Reset()
+
     def solve_static(self) -> None:
         """Static equilibrium under the current loads, written to the initial values.
 

@@ -153,10 +153,8 @@ def run(name: str, case, path, options: dict | None = None, workers=None, schedu
         if study.option(key) is None:
             taken = ", ".join(o.name for o in study.options) or "none"
             raise ConfigError(f"option {key}", options[key], f"an option of study {name!r} (it takes: {taken})")
-    histories = histories or study.histories
-    from bridgetrain.study_store import HISTORIES
-    if histories not in HISTORIES:
-        raise ConfigError("--histories", histories, "one of " + ", ".join(HISTORIES))
+    from bridgetrain.study_store import check_histories
+    histories = check_histories(histories or study.histories)     # before planning: nothing runs
     parameters, specs = study.plan(case, options)
     if histories != "all":     # part of the study's fingerprint: a file is resumed with the same choice
         parameters = {**parameters, "histories": histories}

@@ -40,6 +40,13 @@ INDEX_INTERVAL = 1.0                # s, the least time between two rewrites of 
 log = logging.getLogger("bridgetrain")
 
 
+def check_histories(histories: str) -> str:
+    """``histories`` if it is one of HISTORIES, else ConfigError naming ``--histories``."""
+    if histories not in HISTORIES:
+        raise ConfigError("--histories", histories, "one of " + ", ".join(HISTORIES))
+    return histories
+
+
 class StudyStore:
     """The study file at ``path`` for runs named in ``order`` with labels."""
 
@@ -49,9 +56,7 @@ class StudyStore:
         folder is reused only when its stored configuration is the planned one. ``histories``:
         "all" keeps every run's time histories; "governing" those of the governing runs only
         (``governing_runs``), the others keep their summary, configuration and attributes."""
-        if histories not in HISTORIES:
-            raise ConfigError("--histories", histories, "one of " + ", ".join(HISTORIES))
-        self.histories, self.governing_metric = histories, governing_metric
+        self.histories, self.governing_metric = check_histories(histories), governing_metric
         self._cache: dict = {}      # run name -> (summary row, histories kept), read once per file
         self._held: dict = {}       # governing runs of this session whose histories are written at finish
         self._last_index = -np.inf  # time.monotonic() of the last index rewrite
@@ -130,6 +135,10 @@ class StudyStore:
             largest([(n, r) for n, r in ok if self.labels.get(n, "") == label], self.governing_metric)
         return keep
 
+    def _finished_rows(self) -> dict:
+        """{run name: summary row} of the runs on disk (read once per run file)."""
+        return {name: self._row(name, p)[0] for name, p in self._run_files()}
+
     def _row(self, name: str, path: Path):
         if name not in self._cache:
             with h5py.File(path, "r") as src:
@@ -165,8 +174,7 @@ class StudyStore:
         self.runs_dir.mkdir(exist_ok=True)
         path = self.runs_dir / f"{result.name}.h5"
         if self.histories == "governing":
-            rows = {name: self._row(name, p)[0] for name, p in self._run_files()}
-            rows[result.name] = {"run": result.name, "status": result.status, **result.summary}
+            rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
             governing = self.governing_runs(rows)
             self._held = {n: r for n, r in self._held.items() if n in governing}
             if result.name in governing and result.ok:
@@ -196,7 +204,7 @@ class StudyStore:
         if self.histories != "governing":
             return []
         files = dict(self._run_files())
-        governing = self.governing_runs({name: self._row(name, p)[0] for name, p in files.items()})
+        governing = self.governing_runs(self._finished_rows())
         return [n for n in self.order if n in governing and n not in self._held and not self._row(n, files[n])[1]]
 
     def _settle_histories(self) -> None:
@@ -205,7 +213,7 @@ class StudyStore:
         if self.histories != "governing":
             return
         files = dict(self._run_files())
-        governing = self.governing_runs({name: self._row(name, p)[0] for name, p in files.items()})
+        governing = self.governing_runs(self._finished_rows())
         for name, result in self._held.items():
             if name in files:
                 self._write_run(files[name], result, True)
@@ -237,7 +245,7 @@ class StudyStore:
 
     def summary(self) -> dict:
         """{metric: array} of the finished runs in run order (plus run, label, status lists)."""
-        rows = [self._row(name, p)[0] for name, p in self._run_files()]
+        rows = list(self._finished_rows().values())
         out = {"run": [r["run"] for r in rows], "label": [self.labels.get(r["run"], "") for r in rows],
                "status": [r["status"] for r in rows]}
         for key in summary_units():

@@ -326,23 +326,22 @@ class System:
         the last step: their data coordinates, which Exudyn's contact sets to the gap after each
         step (equal to the ``Distance`` output until a marker moves), read in one call without
         the per-object output vector Exudyn allocates."""
-        index = self._data_index(contacts)
+        index = self._first_index(self.mbs.systemData.GetObjectLTGData, [c.contact for c in contacts])
         return np.asarray(self.mbs.systemData.GetDataCoordinates())[index]
 
-    def _data_index(self, contacts) -> np.ndarray:
-        key = ("data", tuple(c.contact for c in contacts))
+    def _first_index(self, ltg, objects) -> np.ndarray:
+        """Each object's first coordinate index in its vector (``ltg``: Exudyn's GetObjectLTG...),
+        cached per list of objects."""
+        key = (ltg.__name__, tuple(int(o) for o in objects))
         if key not in self._indices:
-            self._indices[key] = np.array([self.mbs.systemData.GetObjectLTGData(c.contact)[0] for c in contacts],
-                                          dtype=int)
+            self._indices[key] = np.array([ltg(int(o))[0] for o in objects], dtype=int)
         return self._indices[key]
 
     def constraint_forces(self, objects) -> np.ndarray:
         """Forces [N] of coordinate constraints (add_coordinate_constraint) at the end of the last
         step: their Lagrange multipliers, the same as their ``Force`` output, in one call."""
-        key = ("ae", tuple(objects))
-        if key not in self._indices:
-            self._indices[key] = np.array([self.mbs.systemData.GetObjectLTGAE(int(o))[0] for o in objects], dtype=int)
-        return np.asarray(self.mbs.systemData.GetAECoordinates())[self._indices[key]]
+        index = self._first_index(self.mbs.systemData.GetObjectLTGAE, objects)
+        return np.asarray(self.mbs.systemData.GetAECoordinates())[index]
 
     def node_output(self, node: int, variable: str) -> np.ndarray:
         return np.asarray(self.mbs.GetNodeOutput(int(node), _VAR[variable]))

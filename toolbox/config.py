@@ -69,7 +69,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("length", "float", 33.6, "m", "span length between bearings", 0.0, 300.0, True),
         _k("segments", "int", 21, "-", "number of rigid segments (ends are half segments)", 2, 400),
         _k("model", "choice", "segments", doc="span model: 'segments' (rigid segments, Exudyn) or 'modal' (the "
-           "segment model's modes, exact modal integration; moving forces and HSLM)", choices=("segments", "modal")),
+           "segment model's modes: exact modal integration for moving forces and HSLM, one reduced body in the Exudyn "
+           "system under vehicles)", choices=("segments", "modal")),
         _k("modes", "int", 0, "-", "modes of the modal span (0: every mode below 2 max(1.5 n0, 30 Hz) and at least "
            "3 per family)", 0, 1000),
         _k("mass_per_length", "float", 10.0e3, "kg m-1", "mass per unit length", 0.0, 1e6, True),
@@ -524,12 +525,10 @@ def _check_driving(cfg: dict) -> None:
 def _check_span_model(cfg: dict) -> None:
     if cfg["bridge"]["model"] != "modal":
         return
-    if cfg["train"]["kind"] not in ("moving-forces", "hslm"):
-        raise ConfigError("bridge.model", "modal", f"'segments' with train.kind = {cfg['train']['kind']!r}: the modal "
-                          "span takes moving forces and HSLM trains (vehicles with bodies need the segment span)")
-    if cfg["nonlinear"]["friction"]:
-        raise ConfigError("bridge.model", "modal", "'segments' with nonlinear.friction = true, or set nonlinear.friction "
-                          "= false: the modal span is linear (the sliding bearings' friction needs the segment span)")
+    if cfg["nonlinear"]["friction"] and cfg["nonlinear"]["bearing_friction"] > 0:
+        raise ConfigError("nonlinear.bearing_friction", cfg["nonlinear"]["bearing_friction"],
+                          "0 with bridge.model = 'modal' and nonlinear.friction = true: the modal span's bearings are "
+                          "linear (the sliding bearings' friction needs bridge.model = 'segments')")
 
 
 def _check_locomotive(cfg: dict) -> None:

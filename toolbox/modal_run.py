@@ -115,6 +115,7 @@ class ModalModel:
         self.M, self.K, self.D = M, K, D
         self.steps = {}      # time step -> the modes' exact step coefficients
         self.links_map = None  # (6 n_links, n_ode2) link forces per ODE2 displacement, made on first use
+        self._compliance = None
         # static response to unit F_z, M_x, M_y at every reference point, and a unit axle's loads
         _span, _index, self.unit = unit_load_response(case)         # (n_ode2, 3 N)
         self.x_grid, self.unit_axle = _unit_axle_loads(case, geo, 0.02)   # (n_x, N, 3)
@@ -122,6 +123,13 @@ class ModalModel:
         self._bearing_rows()
         for c in (self.span, self.bearings, self.links):
             c.add_sensors(system)
+
+    def compliance(self) -> np.ndarray:
+        """G (n_ode2, n_ode2): static displacements per unit generalised force on each segment
+        coordinate, bearings held (one factorisation, System.linear_static), made on first use."""
+        if self._compliance is None:
+            self._compliance = self.system.linear_static(np.eye(self.M.shape[0]))
+        return self._compliance
 
     def _bearing_rows(self):
         """Constraint rows (n_c, n_ode2) of the rigid bearing axes at their points (small
@@ -194,35 +202,60 @@ def run_modal(case, result) -> None:
     every = max(1, int(round(out_step / h)))
     sel = slice(0, None, every)
     t_out, q, qd, qdd, load, f_seg = t[sel], q[sel], qd[sel], qdd[sel], load[sel], f_seg[sel]
+    f_full = np.zeros((t_out.size, model.M.shape[0]))
+    f_full[:, model.dofs] = f_seg
     u = f_seg @ model.unit.T + (q - load / model.omega ** 2) @ model.phi.T        # mode-acceleration method
     v, a = qd @ model.phi.T, qdd @ model.phi.T
-    sol = {"t": t_out, "u": u, "v": v, "a": a, "objects": {}, "node_index": {}, "body_index": {}, "body_x": {}}
-    span = model.span
-    geo = span.geometry
-    for n, b, i, x in zip(span.handles.nodes, span.handles.bodies, model.index, geo.x_ref):
-        sol["node_index"][int(n)] = int(i)
-        sol["body_index"][int(b)] = int(i)
-        sol["body_x"][int(b)] = np.array([float(x), 0.0, 0.0])
-    _link_outputs(model, sol, u, v)
-    _bearing_outputs(model, sol, u, v, a, f_seg)
-    system = model.system
-    system.solution = sol
-    for c in (span, model.bearings, model.links):
-        c.after_static(system)
-    model.bearings.dead = np.zeros((len(model.bearings.handles), 3))    # no dead load in the modal model
     motion = TrainMotion(case)
     ds = result.datasets
     ds["time"] = series("time", t_out)
-    for c in (span, model.bearings, model.links, motion):
-        ds.update(c.outputs(system, t_out, ds))
-    summary = {}
-    for c in (span, model.bearings, model.links, motion):
-        summary.update(c.summary(ds))
-    summary["modes"] = float(model.omega.size)
+    span_ds, summary = span_outputs(model, t_out, u, v, a, f_full, ds)
+    ds.update(span_ds)
+    ds.update(motion.outputs(model.system, t_out, ds))
+    summary.update(motion.summary(ds))
     result.summary = summary
     result.time_reached = end
     result.solver_stats = {"steps": int(t.size - 1), "newton_iterations": 0, "jacobian_updates": 0,
                            "discontinuous_iterations": 0, "solve_time": _time.perf_counter() - start}
+
+
+def segment_solution(model: ModalModel, q, qd, qdd, f):
+    """(u, v, a) (n, n_ode2) of the segment coordinates from the modal histories q, q', q''
+    (n, m) and the load f (n, n_ode2) on the segment coordinates (from the same reference
+    state): mode-acceleration method u = G f + Phi (q - Phi^T f / w^2), G the segment model's
+    static compliance (module docstring)."""
+    load = f @ model.phi
+    u = f @ model.compliance().T + (q - load / model.omega ** 2) @ model.phi.T
+    return u, qd @ model.phi.T, qdd @ model.phi.T
+
+
+def span_outputs(model: ModalModel, t: np.ndarray, u, v, a, f, earlier: dict):
+    """(datasets, summary) of the span, its bearings and links from the segment coordinates'
+    u, v, a (n, n_ode2) and the load f (n, n_ode2) at the output times t [s], by the
+    components' own output code (ModalSystem answers their sensors)."""
+    sol = {"t": t, "u": u, "v": v, "a": a, "objects": {}, "node_index": {}, "body_index": {}, "body_x": {}}
+    span = model.span
+    for n, b, i, x in zip(span.handles.nodes, span.handles.bodies, model.index, span.geometry.x_ref):
+        sol["node_index"][int(n)] = int(i)
+        sol["body_index"][int(b)] = int(i)
+        sol["body_x"][int(b)] = np.array([float(x), 0.0, 0.0])
+    _link_outputs(model, sol, u, v)
+    _bearing_outputs(model, sol, u, v, a, f)
+    system = model.system
+    system.solution = sol
+    parts = (span, model.bearings, model.links)
+    for c in parts:
+        c.after_static(system)
+    model.bearings.dead = np.zeros((len(model.bearings.handles), 3))    # no dead load in the modal model
+    ds = {"time": earlier["time"]}
+    for c in parts:
+        ds.update(c.outputs(system, t, ds))
+    summary = {}
+    for c in parts:
+        summary.update(c.summary(ds))
+    summary["modes"] = float(model.omega.size)
+    del ds["time"]
+    return ds, summary
 
 
 def link_map(model: ModalModel) -> np.ndarray:
@@ -257,12 +290,12 @@ def _link_outputs(model: ModalModel, sol: dict, u: np.ndarray, v: np.ndarray) ->
         sol["objects"][int(obj)] = {"ForceLocal": forces[:, n, :3], "TorqueLocal": forces[:, n, 3:]}
 
 
-def _bearing_outputs(model: ModalModel, sol: dict, u, v, a, f_seg) -> None:
+def _bearing_outputs(model: ModalModel, sol: dict, u, v, a, f) -> None:
     """The bearings' outputs: rigid axes from C^T lambda = M a + D v + K u - f (least squares
     over the constraint rows: exact when the residual is a constraint force), elastic axes from
     their springs."""
     PM, PD, PK, P = model.reaction_maps
-    lam = a @ PM.T + v @ PD.T + u @ PK.T - f_seg @ P[:, model.dofs].T
+    lam = a @ PM.T + v @ PD.T + u @ PK.T - f @ P.T
     forces = {b: np.zeros((u.shape[0], 3)) for b in range(len(model.bearings.handles))}
     for col, (b, axis) in enumerate(model.c_owner):
         forces[b][:, axis] = lam[:, col]                  # on the span

@@ -89,8 +89,7 @@ class Simulation:
         finally:
             result.solver_stats = {**system.solver_statistics(), "solve_time": _time.perf_counter() - solve_start}
         result.time_reached = end_time
-        span = self.ctx["span"]
-        t, _ = system.history(span.s_mid["Position"])
+        t = self.ctx["span"].output_times(system)
         ds = result.datasets
         ds["time"] = series("time", t)
         for component in self.components:
@@ -109,7 +108,7 @@ def run(case: Case, name: str = "run", progress=None) -> Result:
     """
     start = _time.perf_counter()
     result = Result(name=name, config_toml=case.toml, speed=case.speed)
-    if case.config["bridge"]["model"] == "modal":
+    if case.config["bridge"]["model"] == "modal" and case.config["train"]["kind"] in ("moving-forces", "hslm"):
         from bridgetrain.modal_run import run_modal
         run_modal(case, result)
         result.wall_time = _time.perf_counter() - start

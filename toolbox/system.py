@@ -221,6 +221,31 @@ class System:
             markerNumbers=[ground, rel], nodeNumber=data, **params))
         return CoordinateElement(rel, obj, data)
 
+    def add_modal_body(self, omega, zeta) -> tuple[int, int, int]:
+        """Modal coordinates q (m,) of mass-normalised modes as one Exudyn ODE2 object:
+        q'' + 2 zeta w q' + w^2 q = Q, w [rad/s], zeta [-] per mode, Q its ``forceVector``
+        (``set_modal_forces``); (node, object, coordinates marker)."""
+        omega, zeta = np.asarray(omega, dtype=float), np.asarray(zeta, dtype=float)
+        m = omega.size
+        node = self.mbs.AddNode(ei.NodeGenericODE2(referenceCoordinates=[0.0] * m, initialCoordinates=[0.0] * m,
+                                                   initialCoordinates_t=[0.0] * m, numberOfODE2Coordinates=m))
+        obj = self.mbs.AddObject(ei.ObjectGenericODE2(
+            nodeNumbers=[node], massMatrix=np.eye(m), stiffnessMatrix=np.diag(omega ** 2),
+            dampingMatrix=np.diag(2.0 * zeta * omega), forceVector=[0.0] * m))
+        return node, obj, self.mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=node))
+
+    def add_node_coordinates(self, node: int) -> int:
+        """A marker on all coordinates of a node (for ``add_linear_constraint``)."""
+        return self.mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=int(node)))
+
+    def add_linear_constraint(self, marker0: int, marker1: int, rows0, rows1, offset) -> int:
+        """Linear constraint X1 q1 - X0 q0 - offset = 0 between the coordinates of two
+        node-coordinate markers (X0 = ``rows0`` (k, n0), X1 = ``rows1`` (k, n1), offset (k,)),
+        Exudyn ObjectConnectorCoordinateVector; its object (rewritten by ``set_linear_constraint``)."""
+        return self.mbs.AddObject(ei.ObjectConnectorCoordinateVector(
+            markerNumbers=[int(marker0), int(marker1)], scalingMarker0=np.asarray(rows0, dtype=float),
+            scalingMarker1=np.asarray(rows1, dtype=float), offset=_floats(offset)))
+
     # --- per-step writes ---------------------------------------------------------------
     def set_load(self, load: int, vector) -> None:
         """New force [N] or torque [N m] vector of a load."""
@@ -231,6 +256,17 @@ class System:
         set_parameter = self.mbs.SetLoadParameter
         for load, row in zip(loads, np.asarray(vectors, dtype=float).tolist()):
             set_parameter(load, "loadVector", row)
+
+    def set_modal_forces(self, obj: int, forces) -> None:
+        """New modal forces Q (m,) of a modal body (add_modal_body)."""
+        self.mbs.SetObjectParameter(int(obj), "forceVector", _floats(forces))
+
+    def set_linear_constraint(self, obj: int, rows0=None, offset=None) -> None:
+        """New X0 (k, n0) and/or offset (k,) of a linear constraint (add_linear_constraint)."""
+        if rows0 is not None:
+            self.mbs.SetObjectParameter(int(obj), "scalingMarker0", np.asarray(rows0, dtype=float))
+        if offset is not None:
+            self.mbs.SetObjectParameter(int(obj), "offset", _floats(offset))
 
     def set_active(self, obj: int, active: bool) -> None:
         """Switch a connector or joint on or off."""
@@ -342,6 +378,12 @@ class System:
         step: their Lagrange multipliers, the same as their ``Force`` output, in one call."""
         index = self._first_index(self.mbs.systemData.GetObjectLTGAE, objects)
         return np.asarray(self.mbs.systemData.GetAECoordinates())[index]
+
+    def constraint_vectors(self, objects, size: int) -> np.ndarray:
+        """Lagrange multipliers (n, size) of constraints with ``size`` equations each (e.g.
+        add_linear_constraint) at the end of the last step, in one call."""
+        index = self._first_index(self.mbs.systemData.GetObjectLTGAE, objects)
+        return np.asarray(self.mbs.systemData.GetAECoordinates())[index[:, None] + np.arange(size)[None, :]]
 
     def node_output(self, node: int, variable: str) -> np.ndarray:
         return np.asarray(self.mbs.GetNodeOutput(int(node), _VAR[variable]))

@@ -12,6 +12,7 @@ from bridgetrain.components.base import Component, Context, Step
 from bridgetrain.components.drive import LongitudinalDrive, PrescribedDrive
 from bridgetrain.components.elements import FrictionElements, GapElements
 from bridgetrain.components.links import SpanLinks
+from bridgetrain.components.modal_span import ModalSpan
 from bridgetrain.components.moving_forces import MovingForces, TrainMotion
 from bridgetrain.components.rail_line import RailLine
 from bridgetrain.components.span import Bearings, Span
@@ -29,8 +30,8 @@ def _moving_forces(case) -> list[Component]:
 def _multibody(case) -> list[Component]:
     vehicles = Vehicles(case)
     parts = [TrainMotion(case), vehicles, GapElements(), FrictionElements(), Guidance(case)]
-    if case.config["track"]["rail_line"] == "smooth":
-        parts.append(RailLine(case))
+    if case.config["track"]["rail_line"] == "smooth" and case.config["bridge"]["model"] != "modal":
+        parts.append(RailLine(case))      # on the modal span the rail carriers hold the rail line
     parts.append(WheelRailContact(case))
     law = contact_law_name(case) if vehicles.spec.wheelsets else "linear"
     parts.append(CONTACT_LAWS[law](case))
@@ -66,6 +67,14 @@ def register_train_kind(name: str, factory: Callable) -> None:
     TRAIN_KINDS[name] = factory
 
 
+def span_parts(case) -> list[Component]:
+    """The span's components: the segment span with its bearings and links, or the modal span
+    (components/modal_span.py), which gives the same outputs."""
+    if case.config["bridge"]["model"] == "modal":
+        return [ModalSpan(case)]
+    return [Span(case), Bearings(case), SpanLinks(case)]
+
+
 def components_for(case) -> list[Component]:
     """The components of one run of ``case``, in build order."""
-    return [Span(case), Bearings(case), SpanLinks(case), *TRAIN_KINDS[case.config["train"]["kind"]](case)]
+    return [*span_parts(case), *TRAIN_KINDS[case.config["train"]["kind"]](case)]

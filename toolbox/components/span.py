@@ -153,6 +153,10 @@ class Span(Component):
     def end_step(self, system, step) -> None:
         self.loads.flush(system)
 
+    def output_times(self, system) -> np.ndarray:
+        """The output times t [s] of the run (those of the span's sensors)."""
+        return system.history(self.s_mid["Position"])[0]
+
     def outputs(self, system, t, earlier: dict) -> dict:
         ds = {}
         x_mid = float(self.midspans()[0])

@@ -105,7 +105,7 @@ class WheelRailContact(Component):
         x1 = max(float(self.case.motion.position(self.case.end_time())), self.length + train_length) + 20.0
         self.irregularity = for_case(self.case.config, (x0, x1))
         self.rail_slope = self.wheel_rows = None
-        self.seg_bodies = np.array(span.handles.bodies, dtype=int)
+        self.seg_bodies = np.array(getattr(span.handles, "bodies", ()), dtype=int)
         self.ground = int(span.handles.ground)
         pos = veh.positions
         self.wheels = []
@@ -115,10 +115,18 @@ class WheelRailContact(Component):
         self.stiffness = np.array([spec.laws[w.name].normal_stiffness for w in spec.wheels])
         self.damping = np.array([spec.laws[w.name].normal_damping for w in spec.wheels])
         x_w = pos[body_of, 0] + offsets[:, 0]
+        # the modal span (components/modal_span.py): the rail side of every contact on the rail
+        # carrier of its vehicle body, for the whole run (no re-targeting)
+        self.carried = hasattr(span, "add_carrier")
+        self.carrier = {}
+        if self.carried:
+            for i in sorted({*body_of.tolist(), *(veh.index[n] for n in spec.wheelsets)}):
+                self.carrier[i] = span.add_carrier(system, i, float(pos[i, 0]))
         for k, w in enumerate(spec.wheels):
             body = veh.bodies[body_of[k]]
+            rail_body, rail_point = self.rail_anchor(int(body_of[k]), [x_w[k], rail_y[k], self.zr])
             contact = system.add_unilateral_contact(
-                veh.ground_coordinate, self.ground, body, [x_w[k], rail_y[k], self.zr], w.offset, [0, 0, 1],
+                veh.ground_coordinate, rail_body, body, rail_point, w.offset, [0, 0, 1],
                 self.stiffness[k], self.damping[k])
             load = None
             if self.damping[k] > 0 or self.rail_line is not None or self.profile is not None or self.irregularity is not None:
@@ -138,7 +146,7 @@ class WheelRailContact(Component):
             if self.profile_law and self.spin:   # the profile law's spin creepage
                 law = replace(law, spin=True)
             K, D = law.creep_matrices(self.case.speed)
-            rail = system.add_frame(self.ground, [pos[i, 0], pos[i, 1], self.zr])
+            rail = system.add_frame(*self.rail_anchor(i, [pos[i, 0], pos[i, 1], self.zr]))
             wheel = system.add_frame(veh.bodies[i], [0.0, 0.0, -law.wheel_radius])
             self.wheelsets.append(Wheelset(i, system.add_spring_damper(rail, wheel, K, D), rail, law))
         self.creep_body = np.full(len(self.wheelsets), self.ground, dtype=int)
@@ -158,6 +166,27 @@ class WheelRailContact(Component):
         ctx.parts["wheel_rail"] = self
 
     # --- placing the rail points ---------------------------------------------------------
+    def rail_anchor(self, vehicle_body: int, point) -> tuple[int, list]:
+        """(body, local point [m]) where a rail-side marker of vehicle body ``vehicle_body``
+        starts: the rigid ground at the global ``point`` (moved each step), or on the modal span
+        that body's rail carrier, x relative to the body (and the track eccentricity in y)."""
+        if not self.carried:
+            return self.ground, list(point)
+        x0 = float(self.vehicles.positions[vehicle_body, 0])
+        return self.carrier[vehicle_body], [point[0] - x0, point[1] + self.ecc, point[2]]
+
+    def carrier_place(self, x: np.ndarray, y: np.ndarray, bodies: np.ndarray, dx: np.ndarray, side=0.0):
+        """Local positions (n, 3) [m] on their rail carriers of rail points at x (global, for
+        the rail profile and irregularities), y (track frame), ``dx`` from their vehicle body."""
+        height = np.full(x.shape, self.zr)
+        ly = y + self.ecc
+        if self.profile is not None:
+            height = height + np.interp(x, self.profile[0], self.profile[1])
+        if self.irregularity is not None:
+            height = height + self.irregularity.height(x, side)
+            ly = ly + self.irregularity.lateral_at(x, side)
+        return np.column_stack([dx, ly, height])
+
     def set_camber(self, system, camber: np.ndarray, normals: np.ndarray, displacement=None, rotation=None) -> None:
         """Level the rails at the span's dead-load equilibrium (a precambered span): rail points
         are raised by the span's own-weight deflection at their position, so the train-induced
@@ -174,6 +203,8 @@ class WheelRailContact(Component):
             system.set_axis(w.contact.marker, self.normals[int(self.current_body[k])])
 
     def after_assemble(self, system) -> None:
+        if self.carried:        # the modal span's reference state is its dead-load state
+            return
         from bridgetrain.pre_analysis import span_dead_load_shape
         self.set_camber(system, *span_dead_load_shape(self.case, pose=True))
 
@@ -212,6 +243,9 @@ class WheelRailContact(Component):
         xb = step.x_bodies
         xw = xb[self.wheel_body] + self.wheel_offsets[:, 0]
         self.xw = xw
+        if self.carried:
+            self.update_carried(system, xb)
+            return
         nw = xw.size
         rail_w = rail_s = None
         if self.rail_line is not None:      # one call for the wheels' and the creep connectors' rail points
@@ -261,6 +295,23 @@ class WheelRailContact(Component):
             self.creep_body[k] = body[k]
         system.move_points([self.wheelsets[k].rail_marker for k in moving], local[moving], None)
         flanges = [(flange.marker, k) for k in moving for flange in self.wheelsets[k].flanges]
+        if flanges:
+            system.move_points([m for m, _ in flanges], local[[k for _, k in flanges]], 0)
+
+    def update_carried(self, system, xb: np.ndarray) -> None:
+        """On the modal span the carriers follow the bodies (ModalSpan.update): the rail-side
+        markers move only for a rail profile or irregularities (their height at the wheel)."""
+        self.xs = xb[self.ws_body]
+        if self.profile is None and self.irregularity is None:
+            return
+        local = self.carrier_place(self.xw, self.wheel_rail_y, self.wheel_body, self.wheel_offsets[:, 0],
+                                   self.wheel_side)
+        system.move_points(self.wheel_markers, local, 0)
+        if not self.wheelsets or self.irregularity is None:
+            return
+        local = self.carrier_place(self.xs, np.zeros(self.xs.size), self.ws_body, np.zeros(self.xs.size))
+        system.move_points([ws.rail_marker for ws in self.wheelsets], local, None)
+        flanges = [(flange.marker, k) for k, ws in enumerate(self.wheelsets) for flange in ws.flanges]
         if flanges:
             system.move_points([m for m, _ in flanges], local[[k for _, k in flanges]], 0)
 
@@ -389,10 +440,10 @@ class ProfileContact(Component):
         zr = contact.zr
         for ws in contact.wheelsets:
             stops = []
-            x = float(veh.positions[ws.body, 0])
+            rail_body, rail_point = contact.rail_anchor(ws.body, [float(veh.positions[ws.body, 0]), 0.0, zr])
             for sign in (-1.0, 1.0):   # left flange: axis -y, right flange: axis +y (nonlinear.profile_contact)
                 stops.append(system.add_unilateral_contact(
-                    veh.ground_coordinate, contact.ground, veh.bodies[ws.body], [x, 0.0, zr],
+                    veh.ground_coordinate, rail_body, veh.bodies[ws.body], rail_point,
                     [0.0, 0.0, -ws.law.wheel_radius], [0.0, sign, 0.0], self.flange_stiffness,
                     1e-3 * self.flange_stiffness, offset=-self.table.flange_clearance))
             ws.flanges = tuple(stops)

@@ -322,6 +322,14 @@ class System:
         """New axis (body-0 axes) of a relative-coordinate marker."""
         self.mbs.SetMarkerParameter(int(marker), "axis0", _floats(axis))
 
+    def request_jacobian(self) -> None:
+        """Have the dynamic solver recompute its Newton Jacobian at the next iteration (its
+        modified Newton keeps one until convergence slows; items whose coefficients change
+        every step, e.g. the rail carriers' constraint rows, make it stale)."""
+        solver = self.mbs.sys.get("dynamicSolver") if hasattr(self.mbs, "sys") else None
+        if solver is not None:
+            solver.conv.jacobianUpdateRequested = True
+
     def finish_step(self) -> bool:
         """After a step's writes: rebuild the local-to-global lists if a marker changed body
         (mandatory in Exudyn: results are silently wrong otherwise). True when it did."""

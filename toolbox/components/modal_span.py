@@ -13,10 +13,18 @@ Rail carrier: a small rigid body travelling with its vehicle body, held by a lin
 
 Psi(x) (6, n_ode2) the translation and rotation, at the span axis under x, of the rail line
 over the span's segment coordinates: with ``track.rail_line = "segments"`` the rigid motion of
-the segment under x (u_i + theta_i x (x - x_i, 0, 0), theta_i; zero off the span), with
-"smooth" the smooth rail line's rows (models/rail_line.RailLineRows: vertical z and slope,
-lateral y, the cross-level's roll, also over the approach within the kernel's reach), so a
-rail point (0, y, z_r) on the carrier moves as that rail point does. The wheels' contacts,
+the segment under x (u_i + theta_i x (x - x_i, 0, 0); zero off the span), with "smooth" the
+smooth rail line's rows (models/rail_line.RailLineRows: vertical z, lateral y, the
+cross-level's roll, also over the approach within the kernel's reach), so a rail point
+(0, y, z_r) on the carrier moves as that rail point does; along x the rail top's motion
+u_x + z_r theta_y of the segment. The carrier rolls and yaws with the rail but does not pitch:
+its z follows the rail line along x, so the rail slope's convective rate V dz/dx is in the
+carrier's own velocity (the contact damping sees it), and the contact normal stays vertical.
+(Measured: with the pitch row as well, the normal tilting with the span's slope, one loaded
+wagon at 80 km/h went unstable on the segments' rail line, the deck acceleration growing to
+12 m/s2, and the smooth line's deflection came out 5 % above the segment span's; without it
+the deflection agrees with the segment span to 0.01 %. What is left out is the normal force's
+longitudinal part N dz/dx on the deflected span, below 0.1 % of N.) The wheels' contacts,
 the creep connector and the flange stops are built on the carrier and never change body (no
 marker re-targeting, no index-list rebuilds); each step Psi Phi and the offset of the
 carriers are rewritten at the predicted x (Step.x_bodies). The constraint force passes the
@@ -43,6 +51,7 @@ from bridgetrain.components.span import SpanLoads
 
 CARRIER_MASS = 1.0        # kg, each rail carrier (negligible: its inertia load is in the span load)
 CARRIER_INERTIA = 0.1     # kg m2, about each axis
+JACOBIAN_INTERVAL = 10    # steps between Newton Jacobian updates while rows change (measured, bench/bench_r1.py)
 
 
 @dataclass(frozen=True)
@@ -147,6 +156,7 @@ class ModalSpan(Component):
         self.constraints = [c.constraint for c in self.carriers]
         self.near = np.zeros(len(self.carriers), dtype=bool)
         self.x_written = self.c_x.copy()
+        self.steps_rows = 0
 
     # --- the rail's kinematic rows -------------------------------------------------------
     def segment_rows(self, x: np.ndarray) -> np.ndarray:
@@ -162,13 +172,15 @@ class ModalSpan(Component):
         j = index[seg]
         n = np.arange(on.size)
         # the segment's rigid motion at (lx, 0, 0): u + theta x (lx, 0, 0) = (u_x, u_y + th_z lx, u_z - th_y lx)
+        # (the rail top's x: u_x + z_r th_y); the carrier does not pitch (module docstring)
         out[on, 0, j] = 1.0
+        out[on, 0, j + 4] = self.zr
         out[on, 1, j + 1] = 1.0
         out[on, 1, j + 5] = lx
         out[on, 2, j + 2] = 1.0
         out[on, 2, j + 4] = -lx
-        for k in range(3):
-            out[on, 3 + k, j + 3 + k] = 1.0
+        out[on, 3, j + 3] = 1.0
+        out[on, 5, j + 5] = 1.0
         if self.smooth is None:
             return out
         near = np.flatnonzero((x > -self.reach) & (x < length + self.reach))
@@ -179,14 +191,12 @@ class ModalSpan(Component):
         rows[k, 2, cols + 2] = r[:, :, 0]                      # z = C_w w + C_ty phi_y
         rows[k, 2, cols + 4] = r[:, :, 2]
         rows[k, 3, cols + 3] = r[:, :, 1]                      # roll: z(y) = z + y C_tx phi_x
-        rows[k, 4, cols + 4] = -r[:, :, 3]                     # theta_y = -dz/dx
         rows[k, 1, cols + 1] = r[:, :, 4]                      # y_rail = L_v v + L_tz phi_z + L_tx phi_x
         rows[k, 1, cols + 5] = r[:, :, 5]
         rows[k, 1, cols + 3] = r[:, :, 6]
         rows[:, 1] += self.zr * rows[:, 3]                     # the carrier's y at the axis: y_rail + z_r theta_x
-        # along x and about z the segment's own motion; its x at the rail top kept: u_x + z_r (th_y,seg - theta_y)
-        seg_rows = out[near]
-        rows[:, 0] = seg_rows[:, 0] + self.zr * (seg_rows[:, 4] - rows[:, 4])
+        seg_rows = out[near]                                   # along x (rail top) and about z: the segment's own
+        rows[:, 0] = seg_rows[:, 0]
         rows[:, 5] = seg_rows[:, 5]
         out[near] = rows
         return out
@@ -216,6 +226,10 @@ class ModalSpan(Component):
             system.set_linear_constraint(c, None, offset)
         for n, k in enumerate(write):
             system.set_linear_constraint(self.constraints[k], rows[n], None)
+        if write.size and step.dt > 0.0:
+            self.steps_rows += 1
+            if self.steps_rows % JACOBIAN_INTERVAL == 0:
+                system.request_jacobian()
         self.near = near
         self.x_written = np.asarray(x, dtype=float).copy()
 

@@ -96,7 +96,9 @@ class ModalModel:
         self.case = case
         system = ModalSystem()
         ctx = Context(case)
-        self.span, self.bearings, self.links = Span(case, gravity=False), Bearings(case), SpanLinks(case)
+        # the modal span's bearings are linear (config: no friction in them with bridge.model = 'modal')
+        self.span, self.bearings = Span(case, gravity=False), Bearings(case.with_changes({"nonlinear.friction": False}))
+        self.links = SpanLinks(case)
         for c in (self.span, self.bearings, self.links):
             c.build(system, ctx)
         system.assemble()

@@ -40,6 +40,13 @@ class Simulation:
         self.last_slow = -1.0
         self.dt = 0.0       # s, the step of the dynamic solves (0 before them: the statics)
 
+    def solver_options(self) -> dict:
+        """Solver options the components ask for (their ``solver_options``; the last one wins)."""
+        out = {}
+        for component in self.components:
+            out.update(getattr(component, "solver_options", {}))
+        return out
+
     def each(self, phase: str, *args) -> None:
         for component in self.components:
             getattr(component, phase)(self.system, *args)
@@ -85,7 +92,8 @@ class Simulation:
         end_time = self.case.end_time()
         solve_start = _time.perf_counter()
         try:
-            system.solve_dynamic(end_time, s["time_step"], s["spectral_radius"], self.output_step)
+            system.solve_dynamic(end_time, s["time_step"], s["spectral_radius"], self.output_step,
+                                 **self.solver_options())
         finally:
             result.solver_stats = {**system.solver_statistics(), "solve_time": _time.perf_counter() - solve_start}
         result.time_reached = end_time

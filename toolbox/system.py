@@ -491,13 +491,14 @@ class System:
                 message = f": {exc}"
         raise SolverError(f"static equilibrium under dead load not found{message}", 0.0)
 
-    def solve_dynamic(self, end_time: float, time_step: float, spectral_radius: float, output_step: float = 0.0) -> None:
+    def solve_dynamic(self, end_time: float, time_step: float, spectral_radius: float, output_step: float = 0.0,
+                      discontinuous_iterations: int = 5) -> None:
         """Fixed-step generalized-alpha run; raise SolverError with the time reached if it fails."""
         from bridgetrain import interrupt
 
         if interrupt.stop_now():
             raise KeyboardInterrupt
-        settings = dynamic_settings(end_time, time_step, spectral_radius, output_step)
+        settings = dynamic_settings(end_time, time_step, spectral_radius, output_step, discontinuous_iterations)
         printed: list[str] = []
         try:
             with _captured_output() as printed:
@@ -590,8 +591,11 @@ def static_settings(relative_tolerance: float = 1e-7):
     return s
 
 
-def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, output_step: float):
-    """Implicit generalized-alpha settings for a fixed-step run."""
+def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, output_step: float,
+                     discontinuous_iterations: int = 5):
+    """Implicit generalized-alpha settings for a fixed-step run; ``discontinuous_iterations``:
+    at most this many solutions of a step while contacts, stops and friction elements change
+    state (Exudyn's default 5)."""
     s = exu.SimulationSettings()
     _silence(s)
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
@@ -605,5 +609,6 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
     ti.newton.absoluteTolerance = 1e-2  # N; round-off floor of the span system is ~1e-3 N
     ti.adaptiveStep = False
     ti.discontinuous.useRecommendedStepSize = False
+    ti.discontinuous.maxIterations = int(discontinuous_iterations)
     s.solution.sensors.writePeriod = float(output_step) if output_step > 0 else float(time_step)
     return s

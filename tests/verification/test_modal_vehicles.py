@@ -70,7 +70,7 @@ def _freight(model, wagons=3, rail="smooth", end=0.0):
 
 
 def test_span_vertical_equilibrium_on_the_modal_span():
-    from bridgetrain.models.span import span_geometry
+    from bridgetrain.models.span import span_damping, span_geometry
     from bridgetrain.models.train_builder import vehicle_spec
 
     r = _freight("modal", wagons=2, rail="segments")
@@ -87,11 +87,18 @@ def test_span_vertical_equilibrium_on_the_modal_span():
     x_wheel = np.column_stack([x0[w.body] + w.offset[0] + travel + disp[:, bodies.index(w.body)] for w in spec.wheels])
     on = (x_wheel > 0.0) & (x_wheel < geometry.x_ref[-1])
     wheels = -(q * on).sum(axis=1)                                       # the wheels push the span down
-    inertia = (geometry.masses[None, :] * r["bridge/segments/acceleration"][:, :, 2]).sum(axis=1)
+    alpha = span_damping(case.span)[0]      # Rayleigh D = alpha M + beta K: alpha M v acts from the ground
+    inertia = (geometry.masses[None, :] * (r["bridge/segments/acceleration"][:, :, 2]
+                                           + alpha * r["bridge/segments/velocity"][:, :, 2])).sum(axis=1)
     weight = q[0].sum()
     residual = bearings + wheels - inertia
-    loaded = np.abs(wheels) > 0.5 * weight
+    # away from the samples where a wheel is within 0.25 m of a bearing line (five output steps
+    # of travel): there its force changes within a step (the load steps onto or off the span),
+    # which the wheel force's damping part, from the gap's sampled rate, does not resolve
+    at_end = np.any((np.abs(x_wheel) < 0.25) | (np.abs(x_wheel - geometry.x_ref[-1]) < 0.25), axis=1)
+    loaded = (np.abs(wheels) > 0.5 * weight) & ~at_end
     assert loaded.sum() > 100
+    print("equilibrium residual", np.max(np.abs(residual[loaded])) / weight)
     assert np.max(np.abs(residual[loaded])) < 0.01 * weight
 
 

@@ -51,6 +51,8 @@ from bridgetrain.components.span import SpanLoads
 
 CARRIER_MASS = 1.0        # kg, each rail carrier (negligible: its inertia load is in the span load)
 CARRIER_INERTIA = 0.1     # kg m2, about each axis
+ROW_GRID = 0.02           # m, grid of the carriers' row table
+FAR_INTERVAL = 10         # steps between offset writes of carriers far from the span (their rows are 0)
 JACOBIAN_INTERVAL = 10    # steps between Newton Jacobian updates while rows change (measured, bench/bench_r1.py)
 
 
@@ -102,6 +104,10 @@ class ModalSpan(Component):
 
     name = "span"
     update_priority = 0.5       # after the vehicles' kinematics (Step.x_bodies), before the flush
+    # at most two solutions of a step while the running gear's friction and stops change state:
+    # on the modal span the 3rd to 5th (Exudyn's default) did not settle and changed no summary
+    # value in the 4th digit (3 wagons, every nonlinear element: 13.2 s -> 9.0 s)
+    solver_options = {"discontinuous_iterations": 2}
 
     def __init__(self, case):
         from bridgetrain.modal_run import modal_model
@@ -126,6 +132,7 @@ class ModalSpan(Component):
         self.phi_force = phi[(index[:, None] + np.arange(3)[None, :]).ravel()]        # (3N, m)
         self.phi_moment = phi[(index[:, None] + np.arange(3, 6)[None, :]).ravel()]
         self.carriers: list[Carrier] = []
+        self.table = None               # the rows' table (rows)
         self.record: list = []          # (t, x of every carrier (n_c,), multipliers (n_c, 6)) per step
 
     # --- building ------------------------------------------------------------------------
@@ -157,6 +164,7 @@ class ModalSpan(Component):
         self.near = np.zeros(len(self.carriers), dtype=bool)
         self.x_written = self.c_x.copy()
         self.steps_rows = 0
+        self.steps_done = 0
 
     # --- the rail's kinematic rows -------------------------------------------------------
     def segment_rows(self, x: np.ndarray) -> np.ndarray:
@@ -202,8 +210,23 @@ class ModalSpan(Component):
         return out
 
     def rows(self, x: np.ndarray) -> np.ndarray:
-        """Psi(x) Phi (n, 6, m): the carrier coordinates per modal coordinate."""
-        return self.segment_rows(x) @ self.model.phi
+        """Psi(x) Phi (n, 6, m): the carrier coordinates per modal coordinate, interpolated
+        linearly in a table on a ROW_GRID grid over the span and the rail line's reach (made
+        on first use; zero beyond it). Interpolation error for a mode of wavelength lambda:
+        (pi h / lambda)^2 / 2, below 1e-4 for lambda > 6 m; over a link of the segments' rail
+        line the rows' step is spread over one grid interval."""
+        if self.table is None:
+            length = float(self.geometry.x_ref[-1])
+            grid = np.arange(-self.reach - ROW_GRID, length + self.reach + 2 * ROW_GRID, ROW_GRID)
+            self.table = np.concatenate([self.segment_rows(chunk) @ self.model.phi
+                                         for chunk in np.array_split(grid, max(1, grid.size // 400))])
+            self.table_x0 = float(grid[0])
+        k = (np.asarray(x, dtype=float) - self.table_x0) / ROW_GRID
+        i = np.floor(k).astype(int)
+        inside = (i >= 0) & (i < self.table.shape[0] - 1)
+        i = np.clip(i, 0, self.table.shape[0] - 2)
+        f = np.where(inside, k - i, 0.0)[:, None, None]
+        return np.where(inside[:, None, None], (1.0 - f) * self.table[i] + f * self.table[i + 1], 0.0)
 
     # --- per step ------------------------------------------------------------------------
     def update(self, system, step) -> None:
@@ -220,10 +243,17 @@ class ModalSpan(Component):
         near = (x > -self.reach - 1.0) & (x < length + self.reach + 1.0)
         write = np.flatnonzero(near | self.near)
         rows = self.rows(x[write]) if write.size else None
+        # a carrier more than 1 m beyond the rows' reach has no rows: no connection acts along x on
+        # it (the contact normal is its z, the creep connector has no x terms), so its x may lag by
+        # up to FAR_INTERVAL steps and 0.5 m; those near or coming near follow every step
+        self.steps_done += 1
+        lag = max(1, min(FAR_INTERVAL, int(0.5 / max(abs(step.speed) * step.dt, 1e-6))))   # <= 0.5 m behind
+        moving = range(len(self.constraints)) if self.steps_done % lag == 0 else write
         offset = np.zeros(6)
-        for k, c in enumerate(self.constraints):
+        for k in moving:
             offset[0] = x[k] - self.c_x[k]
-            system.set_linear_constraint(c, None, offset)
+            system.set_linear_constraint(self.constraints[k], None, offset)
+            self.x_written[k] = x[k]
         for n, k in enumerate(write):
             system.set_linear_constraint(self.constraints[k], rows[n], None)
         if write.size and step.dt > 0.0:
@@ -231,7 +261,6 @@ class ModalSpan(Component):
             if self.steps_rows % JACOBIAN_INTERVAL == 0:
                 system.request_jacobian()
         self.near = near
-        self.x_written = np.asarray(x, dtype=float).copy()
 
     def end_step(self, system, step) -> None:
         self.loads.flush(system, step.t)

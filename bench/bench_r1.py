@@ -6,7 +6,12 @@ rebuilds when contact markers move to the next segment, and the rest); then the 
 EN deck acceleration, max wheel unloading dQ/Q and max deflection at the default step against
 half of it (goal: within 2 %), with the wall-time ratio of the two in the same run.
 
-Run:  python bench/bench_r1.py [--quick]   (--quick: linear only, 2 s simulated, no step study)
+With --modal: the same runs on the modal span (bridge.model = "modal", its default modes; the
+sliding bearings' friction off in both, the modal span's bearings being linear) against the
+segment span, wall times and the differences of the summary values (goal 2: within 1 %).
+
+Run:  python bench/bench_r1.py [--quick] [--modal] [--step S]
+      (--quick: linear only, 2 s simulated, no step study; --step: the default step to study)
 """
 from __future__ import annotations
 
@@ -22,19 +27,24 @@ from bridgetrain.system import System
 
 NONLINEAR = {"friction": True, "clearances": True, "wheel_profile": "S1002"}
 KEYS = ("max_acceleration_en1990", "max_wheel_unloading", "max_deflection")
+MODAL_KEYS = KEYS + ("max_acceleration", "max_moment", "max_shear", "max_bearing_vertical", "daf")
 
 
-def allocations() -> int:
-    """Exudyn's count of new arrays/vectors/matrices so far (what its solver's warning checks)."""
+def allocations() -> np.ndarray:
+    """Exudyn's counts of new arrays, vectors and matrices so far (what its solver's warning
+    checks: the largest of their increases over a solve); subtract two of them, then max."""
     import exudyn as exu
-    return int(max(np.asarray(exu.special.InfoStat(False))[[0, 2, 4]]))
+    return np.asarray(exu.special.InfoStat(False), dtype=float)[[0, 2, 4]]
 
 
-def run(nonlinear: bool, h: float | None = None, end_time: float = 0.0) -> dict:
+def run(nonlinear: bool, h: float | None = None, end_time: float = 0.0, model: str | None = None) -> dict:
     raw = {"train": {"kind": "freight", "wagons": 10, "wagon": "12-132-loaded"}, "motion": {"speed": "80 km/h"},
            "solver": {"end_time": end_time}}
     if nonlinear:
-        raw["nonlinear"] = NONLINEAR
+        raw["nonlinear"] = dict(NONLINEAR)
+    if model:      # the modal span's bearings are linear: no bearing friction in either model
+        raw["bridge"] = {"model": model}
+        raw.setdefault("nonlinear", {})["bearing_friction"] = 0.0
     if h:
         raw["solver"]["time_step"] = h
     case = bt.Case.from_dict(raw)
@@ -51,7 +61,7 @@ def run(nonlinear: bool, h: float | None = None, end_time: float = 0.0) -> dict:
     def counted_finish(self):
         a0 = allocations()
         out = finish(self)
-        spent["rebuild_alloc"] += allocations() - a0
+        spent["rebuild_alloc"] += float(np.max(allocations() - a0))
         return out
     System.finish_step = counted_finish
     result = Result(name="r1", config_toml=case.toml, speed=case.speed)
@@ -66,9 +76,9 @@ def run(nonlinear: bool, h: float | None = None, end_time: float = 0.0) -> dict:
     steps = max(st["steps"], 1)
     return {"h": case.config["solver"]["time_step"], "wall": wall, "sim": float(result["time"][-1]),
             "python": spent["python"], "newton": st["newton_iterations"] / steps, "jac": st["jacobian_updates"],
-            "alloc": (allocations() - a0) / steps, "rebuild": spent["rebuild_alloc"] / steps,
+            "alloc": float(np.max(allocations() - a0)) / steps, "rebuild": spent["rebuild_alloc"] / steps,
             "warned": any("memory allocations" in m for m in sim.system.messages),
-            **{k: float(result.summary[k]) for k in KEYS}}
+            **{k: float(result.summary[k]) for k in MODAL_KEYS}}
 
 
 def show(name: str, r: dict) -> None:
@@ -78,11 +88,28 @@ def show(name: str, r: dict) -> None:
           f"rebuilds); solver warning: {'yes' if r['warned'] else 'no'}", flush=True)
 
 
-def main() -> None:
-    quick = "--quick" in sys.argv
+def modal(quick: bool) -> None:
+    """Modal against segment span, linear and nonlinear R1, in the same process."""
     variants = {"linear": False} if quick else {"linear": False, "nonlinear": True}
     for name, nonlinear in variants.items():
-        base = run(nonlinear, end_time=2.0 if quick else 0.0)
+        seg = run(nonlinear, end_time=2.0 if quick else 0.0, model="segments")
+        show(f"{name} seg", seg)
+        mod = run(nonlinear, end_time=2.0 if quick else 0.0, model="modal")
+        show(f"{name} modal", mod)
+        print("  modal vs segments: " + ", ".join(f"{k} {mod[k]:.5g} vs {seg[k]:.5g} ({mod[k] / seg[k] - 1:+.2%})"
+                                                 for k in MODAL_KEYS)
+              + f"; wall ratio modal/segments {mod['wall'] / seg['wall']:.2f}", flush=True)
+
+
+def main() -> None:
+    quick = "--quick" in sys.argv
+    if "--modal" in sys.argv:
+        modal(quick)
+        return
+    step = float(sys.argv[sys.argv.index("--step") + 1]) if "--step" in sys.argv else None
+    variants = {"linear": False} if quick else {"linear": False, "nonlinear": True}
+    for name, nonlinear in variants.items():
+        base = run(nonlinear, h=step, end_time=2.0 if quick else 0.0)
         show(name, base)
         if quick:
             continue

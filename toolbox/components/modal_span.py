@@ -16,10 +16,15 @@ over the span's segment coordinates: with ``track.rail_line = "segments"`` the r
 the segment under x (u_i + theta_i x (x - x_i, 0, 0); zero off the span), with "smooth" the
 smooth rail line's rows (models/rail_line.RailLineRows: vertical z, lateral y, the
 cross-level's roll, also over the approach within the kernel's reach), so a rail point
-(0, y, z_r) on the carrier moves as that rail point does; along x the rail top's motion
-u_x + z_r theta_y of the segment. The carrier rolls and yaws with the rail but does not pitch:
-its z follows the rail line along x, so the rail slope's convective rate V dz/dx is in the
-carrier's own velocity (the contact damping sees it), and the contact normal stays vertical.
+(0, y, z_r) on the carrier moves as that rail point does. The carrier rolls and yaws with the
+rail but neither pitches nor follows the span's own motion along x: its z follows the rail line
+along x, so the rail slope's convective rate V dz/dx is in the carrier's own velocity (the
+contact damping sees it), and the contact normal stays vertical; no connection on the carrier
+acts along x (the creep connector has lateral and yaw terms only, braking and traction reach
+the span as span loads, components/drive.py), so an x row would only pass the carrier's own
+inertia to the span, and the segments' rotations that the rail top's x would follow step at
+every link (measured: the default modes' EN deck acceleration on R1 rose 11 % from 13 to 40
+modes with it, the higher modes rung at every link crossing).
 (Measured: with the pitch row as well, the normal tilting with the span's slope, one loaded
 wagon at 80 km/h went unstable on the segments' rail line, the deck acceleration growing to
 12 m/s2, and the smooth line's deflection came out 5 % above the segment span's; without it
@@ -180,9 +185,7 @@ class ModalSpan(Component):
         j = index[seg]
         n = np.arange(on.size)
         # the segment's rigid motion at (lx, 0, 0): u + theta x (lx, 0, 0) = (u_x, u_y + th_z lx, u_z - th_y lx)
-        # (the rail top's x: u_x + z_r th_y); the carrier does not pitch (module docstring)
-        out[on, 0, j] = 1.0
-        out[on, 0, j + 4] = self.zr
+        # the carrier neither pitches nor follows the span along x (module docstring)
         out[on, 1, j + 1] = 1.0
         out[on, 1, j + 5] = lx
         out[on, 2, j + 2] = 1.0
@@ -203,9 +206,7 @@ class ModalSpan(Component):
         rows[k, 1, cols + 5] = r[:, :, 5]
         rows[k, 1, cols + 3] = r[:, :, 6]
         rows[:, 1] += self.zr * rows[:, 3]                     # the carrier's y at the axis: y_rail + z_r theta_x
-        seg_rows = out[near]                                   # along x (rail top) and about z: the segment's own
-        rows[:, 0] = seg_rows[:, 0]
-        rows[:, 5] = seg_rows[:, 5]
+        rows[:, 5] = out[near][:, 5]                           # about z the segment's own
         out[near] = rows
         return out
 

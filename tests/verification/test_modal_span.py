@@ -73,12 +73,17 @@ def test_mode_selection_rule():
     assert list(modal.select(f, fam, n0=5.0, count=3)) == [0, 1, 2]
 
 
-@pytest.mark.parametrize("raw", [{"train": {"kind": "freight", "wagons": 1}},
+@pytest.mark.parametrize("raw", [{"train": {"kind": "freight", "wagons": 1}, "nonlinear": {"friction": True}},
                                  {"train": {"kind": "hslm", "name": "A1"}, "nonlinear": {"friction": True}}])
 def test_what_the_linear_modal_span_cannot_carry_is_refused(raw):
+    """The modal span's bearings are linear: sliding-bearing friction is refused, naming the key;
+    the running gear's friction alone is accepted (vehicles on the modal span,
+    tests/verification/test_modal_vehicles.py)."""
     with pytest.raises(ConfigError) as err:
         bt.Case.from_dict({"bridge": {"model": "modal"}, **raw})
-    assert "bridge.model" in str(err.value)
+    assert "nonlinear.bearing_friction" in str(err.value) and "bridge.model = 'modal'" in str(err.value)
+    raw = {**raw, "nonlinear": {"friction": True, "bearing_friction": 0.0}}
+    assert bt.Case.from_dict({"bridge": {"model": "modal"}, **raw}).config["bridge"]["model"] == "modal"
 
 
 def test_modal_two_continuous_spans_match_the_segment_span():

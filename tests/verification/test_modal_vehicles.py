@@ -10,13 +10,16 @@ as one reduced body in the Exudyn system, the wheels on rail carriers tied to it
    bearings' vertical forces on the span plus the wheels' forces on it equal the span's inertia
    force, sum m_i a_z,i, at every output time. The bearing forces come from the reconstructed
    load and the modal solution (mode-acceleration method), the wheel forces from the contacts,
-   the inertia from the segment accelerations: a check of the load bookkeeping, to 1 % of the
-   train's weight on the span (the modes' truncation: the bearings' reactions carry the
-   static part of every mode, the inertia only the kept modes').
+   the inertia (and the mass-proportional damping force, which acts from the ground) from the
+   segment kinematics: a check of the load bookkeeping, to 1 % of the train's weight on the
+   span (measured 0.30 %: the wheel forces' damping part from the gaps' sampled rate, the end
+   segments' inertia at their reference points), away from the samples where a wheel is at a
+   bearing line.
 3. Freight train (3 loaded 12-132 wagons, 80 km/h, every default) modal against segments: the
-   midspan deflection within 1 % (the issue's), the EN 1990 deck acceleration within 3 %
-   (measured -0.4 %: the kept modes reach 2 max(1.5 n0, 30 Hz); the segment span's own kinks
-   and link modes above that are not in the modal span) and the largest wheel unloading within 3 %.
+   midspan deflection, the EN 1990 deck acceleration and the largest bending moment within 1 %
+   (the issue's; measured +0.01 %, -0.47 %, +0.00 %), the largest wheel unloading within 2 %
+   (measured -1.1 %: the wheel's high-frequency response on the track carries modes above the
+   kept ones; R1 with 40 modes -0.3 %). R1 itself (10 wagons) is in bench/bench_r1.py --modal.
 """
 from __future__ import annotations
 
@@ -98,14 +101,13 @@ def test_span_vertical_equilibrium_on_the_modal_span():
     at_end = np.any((np.abs(x_wheel) < 0.25) | (np.abs(x_wheel - geometry.x_ref[-1]) < 0.25), axis=1)
     loaded = (np.abs(wheels) > 0.5 * weight) & ~at_end
     assert loaded.sum() > 100
-    print("equilibrium residual", np.max(np.abs(residual[loaded])) / weight)
     assert np.max(np.abs(residual[loaded])) < 0.01 * weight
 
 
 def test_freight_train_modal_against_segments():
     m = _freight("modal")
     s = _freight("segments")
-    assert m.summary["max_deflection"] == pytest.approx(s.summary["max_deflection"], rel=0.01)
-    assert m.summary["max_acceleration_en1990"] == pytest.approx(s.summary["max_acceleration_en1990"], rel=0.03)
-    assert m.summary["max_wheel_unloading"] == pytest.approx(s.summary["max_wheel_unloading"], rel=0.03)
-    assert m.summary["max_moment"] == pytest.approx(s.summary["max_moment"], rel=0.01)
+    for key in ("max_deflection", "max_acceleration_en1990", "max_moment"):
+        assert m.summary[key] == pytest.approx(s.summary[key], rel=0.01), key
+    assert m.summary["max_wheel_unloading"] == pytest.approx(s.summary["max_wheel_unloading"], rel=0.02)
+    assert not [msg for msg in m.solver_messages if "WARNING" in msg and "allocations" not in msg]

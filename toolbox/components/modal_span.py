@@ -183,7 +183,6 @@ class ModalSpan(Component):
         seg = geo.segment_of(np.clip(x[on], 0.0, length))
         lx = x[on] - geo.x_ref[seg]
         j = index[seg]
-        n = np.arange(on.size)
         # the segment's rigid motion at (lx, 0, 0): u + theta x (lx, 0, 0) = (u_x, u_y + th_z lx, u_z - th_y lx)
         # the carrier neither pitches nor follows the span along x (module docstring)
         out[on, 1, j + 1] = 1.0

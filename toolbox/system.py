@@ -492,13 +492,14 @@ class System:
         raise SolverError(f"static equilibrium under dead load not found{message}", 0.0)
 
     def solve_dynamic(self, end_time: float, time_step: float, spectral_radius: float, output_step: float = 0.0,
-                      discontinuous_iterations: int = 5) -> None:
+                      discontinuous_iterations: int = 5, discontinuous_tolerance: float = 1.0) -> None:
         """Fixed-step generalized-alpha run; raise SolverError with the time reached if it fails."""
         from bridgetrain import interrupt
 
         if interrupt.stop_now():
             raise KeyboardInterrupt
-        settings = dynamic_settings(end_time, time_step, spectral_radius, output_step, discontinuous_iterations)
+        settings = dynamic_settings(end_time, time_step, spectral_radius, output_step, discontinuous_iterations,
+                                    discontinuous_tolerance)
         printed: list[str] = []
         try:
             with _captured_output() as printed:
@@ -592,10 +593,12 @@ def static_settings(relative_tolerance: float = 1e-7):
 
 
 def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, output_step: float,
-                     discontinuous_iterations: int = 5):
+                     discontinuous_iterations: int = 5, discontinuous_tolerance: float = 1.0):
     """Implicit generalized-alpha settings for a fixed-step run; ``discontinuous_iterations``:
     at most this many solutions of a step while contacts, stops and friction elements change
-    state (Exudyn's default 5)."""
+    state (Exudyn's default 5), until their post-Newton errors (forces [N]: for a contact
+    that changed state |gap| times its stiffness) are below ``discontinuous_tolerance`` [N]
+    (Exudyn's default 1 N)."""
     s = exu.SimulationSettings()
     _silence(s)
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
@@ -610,5 +613,6 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
     ti.adaptiveStep = False
     ti.discontinuous.useRecommendedStepSize = False
     ti.discontinuous.maxIterations = int(discontinuous_iterations)
+    ti.discontinuous.iterationTolerance = float(discontinuous_tolerance)
     s.solution.sensors.writePeriod = float(output_step) if output_step > 0 else float(time_step)
     return s

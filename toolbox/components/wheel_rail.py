@@ -175,17 +175,23 @@ class WheelRailContact(Component):
         x0 = float(self.vehicles.positions[vehicle_body, 0])
         return self.carrier[vehicle_body], [point[0] - x0, point[1] + self.ecc, point[2]]
 
-    def carrier_place(self, x: np.ndarray, y: np.ndarray, bodies: np.ndarray, dx: np.ndarray, side=0.0):
+    def carrier_place(self, x: np.ndarray, y: np.ndarray, dx: np.ndarray, side=0.0):
         """Local positions (n, 3) [m] on their rail carriers of rail points at x (global, for
         the rail profile and irregularities), y (track frame), ``dx`` from their vehicle body."""
+        height, ly = self.rail_surface(x, y + self.ecc, side)
+        return np.column_stack([dx, ly, height])
+
+    def rail_surface(self, x: np.ndarray, ly: np.ndarray, side=0.0):
+        """(height above the span axis, y from it) [m] of rail points at x (global) and ly: the
+        rail height, the rail profile's h(x), the irregularities of the rails ``side`` (+1 left,
+        -1 right, 0 the track centre line: vertical of the rail, lateral)."""
         height = np.full(x.shape, self.zr)
-        ly = y + self.ecc
         if self.profile is not None:
             height = height + np.interp(x, self.profile[0], self.profile[1])
         if self.irregularity is not None:
             height = height + self.irregularity.height(x, side)
             ly = ly + self.irregularity.lateral_at(x, side)
-        return np.column_stack([dx, ly, height])
+        return height, ly
 
     def set_camber(self, system, camber: np.ndarray, normals: np.ndarray, displacement=None, rotation=None) -> None:
         """Level the rails at the span's dead-load equilibrium (a precambered span): rail points
@@ -217,13 +223,7 @@ class WheelRailContact(Component):
         seg = self.geo.segment_of(np.clip(x, 0.0, self.length))
         body = np.where(on, self.seg_bodies[seg], self.ground)
         lx = np.where(on, x - self.geo.x_ref[seg], x)
-        ly = y + np.where(on, self.ecc, 0.0)
-        height = np.full(x.shape, self.zr)
-        if self.profile is not None:
-            height = height + np.interp(x, self.profile[0], self.profile[1])
-        if self.irregularity is not None:
-            height = height + self.irregularity.height(x, side)
-            ly = ly + self.irregularity.lateral_at(x, side)
+        height, ly = self.rail_surface(x, y + np.where(on, self.ecc, 0.0), side)
         if self.pose is not None:      # exact: local = R^T (p - x_ref - u) at the dead-load pose
             u, rot = self.pose
             rel = np.column_stack([lx, ly, height]) - u[seg]
@@ -304,12 +304,11 @@ class WheelRailContact(Component):
         self.xs = xb[self.ws_body]
         if self.profile is None and self.irregularity is None:
             return
-        local = self.carrier_place(self.xw, self.wheel_rail_y, self.wheel_body, self.wheel_offsets[:, 0],
-                                   self.wheel_side)
+        local = self.carrier_place(self.xw, self.wheel_rail_y, self.wheel_offsets[:, 0], self.wheel_side)
         system.move_points(self.wheel_markers, local, 0)
         if not self.wheelsets or self.irregularity is None:
             return
-        local = self.carrier_place(self.xs, np.zeros(self.xs.size), self.ws_body, np.zeros(self.xs.size))
+        local = self.carrier_place(self.xs, np.zeros(self.xs.size), np.zeros(self.xs.size))
         system.move_points([ws.rail_marker for ws in self.wheelsets], local, None)
         flanges = [(flange.marker, k) for k, ws in enumerate(self.wheelsets) for flange in ws.flanges]
         if flanges:

@@ -3,7 +3,7 @@
 
 They cover every model path (moving forces, HSLM, sprung mass, wheelset with the profile law,
 freight wagons linear and with every nonlinear element, force-driven braking and traction, a
-rail profile) so that a refactor which must not change results is proven not to. Regenerate
+rail profile, vehicles on the modal span) so that a refactor which must not change results is proven not to. Regenerate
 (only after a deliberate change of results, saying why in the commit) with
 ``python -m tests.regression_cases``.
 """
@@ -36,6 +36,9 @@ CASES = {
                             "solver": {"end_time": 3.0}},
     "traction-2": {"train": {"kind": "freight", "wagons": 2}, "motion": {"speed": "40 km/h", "driving": "forces"},
                    "traction": {"force": 300e3}, "solver": {"end_time": 2.0}},
+    "modal-freight-2": {"bridge": {"model": "modal"}, "train": {"kind": "freight", "wagons": 2},
+                        "motion": {"speed": "80 km/h"}, "nonlinear": {**_NL, "bearing_friction": 0.0},
+                        "solver": {"end_time": 2.0}},
 }
 
 
@@ -57,7 +60,13 @@ def _encode(value: float):
 
 
 if __name__ == "__main__":
-    data = summaries()
+    import sys
+
+    # ``--add NAME``: store a new case's summary, leaving the stored ones as they are
+    names = [sys.argv[sys.argv.index("--add") + 1]] if "--add" in sys.argv else None
+    stored = json.loads(STORE.read_text()) if names else {}
+    for name, summary in summaries(names).items():
+        stored[name] = {m: _encode(v) for m, v in summary.items()}
     STORE.parent.mkdir(parents=True, exist_ok=True)
-    STORE.write_text(json.dumps({k: {m: _encode(v) for m, v in s.items()} for k, s in data.items()}, indent=1))
+    STORE.write_text(json.dumps(stored, indent=1))
     print(f"wrote {STORE}")

@@ -10,7 +10,9 @@ for metrics that are round-off on a smooth track (Y/Q ~ 1e-13): 1e-9 for ratios,
 History: stored before the component refactor (summaries equal to 1e-9 after it, commit
 335accc); regenerated once, deliberately, when the default gravity became standard gravity
 (9.81 -> 9.80665 m s-2: multibody deck peaks -3.4e-4, as 9.80665/9.81 - 1) and the influence
-line a single factorisation (static deflections +3e-9).
+line a single factorisation (static deflections +3e-9). The case "modal-freight-2" (vehicles on
+the modal span) was added later with ``python -m tests.regression_cases --add``, the stored ones
+left as they were.
 """
 from __future__ import annotations
 

@@ -604,7 +604,7 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     ti = s.timeIntegration
     ti.endTime = float(end_time)
-    ti.numberOfSteps = max(1, int(round(end_time / time_step)))
+    ti.numberOfSteps = steps = max(1, int(round(end_time / time_step)))
     ti.generalizedAlpha.spectralRadius = float(spectral_radius)
     ti.generalizedAlpha.computeInitialAccelerations = True
     ti.newton.useModifiedNewton = True
@@ -614,5 +614,16 @@ def dynamic_settings(end_time: float, time_step: float, spectral_radius: float, 
     ti.discontinuous.useRecommendedStepSize = False
     ti.discontinuous.maxIterations = int(discontinuous_iterations)
     ti.discontinuous.iterationTolerance = float(discontinuous_tolerance)
-    s.solution.sensors.writePeriod = float(output_step) if output_step > 0 else float(time_step)
+    s.solution.sensors.writePeriod = sensor_period(end_time / steps, output_step)
     return s
+
+
+def sensor_period(step: float, output_step: float) -> float:
+    """Exudyn's sensor write period [s] for sampling every k-th step of length ``step`` [s], k
+    the whole number of steps nearest ``output_step`` (0: every step). Exudyn writes a sensor at
+    the first step at or after each multiple of the period, so a period of exactly k steps
+    loses a sample whenever round-off puts the k-th step a hair before it (an end time that is
+    not a whole number of steps: 0.8127 s at 1 ms sampled at 2 ms came out 2 and 3 ms apart);
+    k steps less one millionth write at every k-th step for runs of up to 1e6 steps."""
+    k = max(1, int(round(output_step / step))) if output_step > 0 else 1
+    return k * step * (1.0 - 1e-6)

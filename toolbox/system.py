@@ -326,9 +326,13 @@ class System:
         """Have the dynamic solver recompute its Newton Jacobian at the next iteration (its
         modified Newton keeps one until convergence slows; items whose coefficients change
         every step, e.g. the rail carriers' constraint rows, make it stale)."""
-        solver = self.mbs.sys.get("dynamicSolver") if hasattr(self.mbs, "sys") else None
+        solver = self._dynamic_solver()
         if solver is not None:
             solver.conv.jacobianUpdateRequested = True
+
+    def _dynamic_solver(self):
+        """Exudyn's dynamic solver of the current or last solve (None before any)."""
+        return self.mbs.sys.get("dynamicSolver") if hasattr(self.mbs, "sys") else None
 
     def finish_step(self) -> bool:
         """After a step's writes: rebuild the local-to-global lists if a marker changed body
@@ -517,7 +521,7 @@ class System:
 
     def solver_statistics(self) -> dict:
         """Steps, Newton iterations, Jacobian updates and discontinuous iterations of the last run."""
-        solver = self.mbs.sys.get("dynamicSolver") if hasattr(self.mbs, "sys") else None
+        solver = self._dynamic_solver()
         if solver is None:
             return {}
         it = solver.it

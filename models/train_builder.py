@@ -145,11 +145,27 @@ def vehicle_spec(config: dict):
     return freight_train_spec(tr, start, config.get("nonlinear"))
 
 
+def contact_step_limit(spec) -> tuple[float, str, float]:
+    """(h_max [s], body, f_contact [Hz]): the largest time step the wheel-rail contact allows,
+    h_max = 1 / (8 f_contact) of the stiffest wheel-carrying body, f_contact = sqrt(n k / m) / 2 pi
+    (n wheels of normal stiffness k [N/m] on a body of mass m [kg]): at least eight steps per
+    period of the body bouncing on its contacts (the P2-type wheel-force oscillation), where
+    generalized-alpha at rho_inf = 0.6 lengthens the period by 6.2 % and damps 1.8 % per period
+    (its amplification matrix; 2.9 % and 0.6 % at 12 steps); inf without wheels."""
+    masses = {b.name: b.mass for b in spec.bodies}
+    best = (np.inf, "", 0.0)
+    for w in spec.wheels:
+        n_wheels = sum(1 for v in spec.wheels if v.body == w.body)
+        f = float(np.sqrt(n_wheels * spec.laws[w.name].normal_stiffness / masses[w.body]) / (2 * np.pi))
+        if 1.0 / (8.0 * f) < best[0]:
+            best = (1.0 / (8.0 * f), w.body, f)
+    return best
+
+
 def check_vehicle(config: dict, spec) -> None:
     """Bad input found before solving (called while the configuration is validated): wheel
     loads outside the contact law's range, a time step too large for the wheel-rail contact."""
     h = config["solver"]["time_step"]
-    masses = {b.name: b.mass for b in spec.bodies}
     for w in spec.wheels:
         law = spec.laws[w.name]
         q0 = getattr(law, "static_wheel_load", None)
@@ -157,8 +173,7 @@ def check_vehicle(config: dict, spec) -> None:
             raise ConfigError("train.wagon", config["train"]["wagon"],
                               f"static wheel loads of 5 .. {MAX_STATIC_WHEEL_LOAD / 1e3:g} kN for the linear contact law "
                               f"(this vehicle: {q0 / 1e3:.1f} kN)")
-        n_wheels = sum(1 for v in spec.wheels if v.body == w.body)
-        f = np.sqrt(n_wheels * law.normal_stiffness / masses[w.body]) / (2 * np.pi)
-        if h > 1.0 / (8.0 * f):
-            raise ConfigError("solver.time_step", h, f"at most {1 / (8 * f):.3g} s = 1/(8 f_contact) for the "
-                              f"wheel-rail contact of {w.body} (f_contact = {f:.3g} Hz)")
+    h_max, body, f = contact_step_limit(spec)
+    if h > h_max:
+        raise ConfigError("solver.time_step", h, f"at most {h_max:.3g} s = 1/(8 f_contact) for the "
+                          f"wheel-rail contact of {body} (f_contact = {f:.3g} Hz)")

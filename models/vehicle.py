@@ -4,6 +4,7 @@ A ``VehicleSpec`` lists
 - bodies (name, mass, inertia about the COG, COG position at the reference configuration);
 - connections: 6-DOF linear spring-dampers between two bodies at a point, stiffness and damping
   per axis (x, y, z, rx, ry, rz) in global axes; one mechanism for every suspension element;
+  a rigid connection (stiffness None) makes its second body a part of its first (a cargo);
 - wheels: which body carries the wheel, on which side, contact point offset from the body COG;
 - wheelsets: bodies whose creep connector (models/wheel_rail.py) acts against the rail;
 - fixed coordinates: body coordinates held at zero (e.g. the spin of a wheelset, see below);
@@ -37,8 +38,9 @@ class ConnectionSpec:
     body0: str
     body1: str
     position: tuple       # m, global point where the element acts (both bodies)
-    stiffness: tuple      # (kx, ky, kz [N/m], krx, kry, krz [N m/rad])
-    damping: tuple        # (cx, cy, cz [N s/m], crx, cry, crz [N m s/rad])
+    stiffness: tuple | None  # (kx, ky, kz [N/m], krx, kry, krz [N m/rad]); None: rigid, body1 is
+                             # carried by body0 as one rigid body (no coordinates of its own, models/rigid.py)
+    damping: tuple | None    # (cx, cy, cz [N s/m], crx, cry, crz [N m s/rad]); None when rigid
 
 
 @dataclass(frozen=True)

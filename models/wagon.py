@@ -124,9 +124,14 @@ def wagon_spec(preset: str, tag: str, clearances: bool = False,
     if cargo["mass"] > 0:
         add("cargo", cargo["mass"], cargo["inertia"], (0.0, 0.0, cargo["cog_height"]))
         if cargo.get("attachment", "rigid") == "rigid":
-            k, c = (1e9,) * 3 + (1e10,) * 3, (1e6,) * 3 + (1e7,) * 3   # stiff: modes far above 100 Hz
+            # rigid: the cargo moves with the body as one rigid body (stiffness None, models/rigid.py).
+            # The former stiff connector (1e9 N/m, 1e10 N m/rad) put body-cargo modes near 46 Hz
+            # (vertical, sqrt(k/mu), mu = 11.9 t) and 36 Hz (pitch, sqrt(k_r/mu_J)) into the band of
+            # the EN acceleration. Measured (3 wagons, 80 km/h, 1.5 ms): stiffening it x10 and x100
+            # moved the EN deck acceleration -0.34 %, -0.03 % and dQ/Q -0.29 %, -0.04 %; rigid is
+            # within 0.01 % of x100; R1 linear ran 31.9 s with the connector, 23.5 s rigid
             spec.connections.append(ConnectionSpec("cargo", f"{tag}.cargo", f"{tag}.body", f"{tag}.cargo",
-                                                   (0.0, 0.0, cargo["cog_height"]), k, c))
+                                                   (0.0, 0.0, cargo["cog_height"]), None, None))
         else:
             connect("cargo", "cargo", "body", "cargo", (0.0, 0.0, cargo["cog_height"]), None)
     for ib, xb in enumerate((a2, -a2), start=1):

@@ -189,12 +189,14 @@ SCHEMA: dict[str, dict[str, Key]] = {
     ]},
     "solver": {k.name: k for k in [
         _k("time_step", "float", None, "s", "integration time step; default 1e-3 s for moving forces, "
-           "1e-3 s for multibody trains (R1 EN acceleration, Delta Q/Q, deflection within 0.1 % of 5e-4 s, bench/bench_r1.py), 2e-3 s on the modal span "
-           "(exact integration: the step only samples the moving load)", 1.0e-6, 1.0e-2),
+           "2e-3 s on the modal span (exact integration: the step only samples the moving load), for vehicles "
+           "with bodies the largest of 1.5, 1.25, 1, 0.75, 0.5 ... ms within 1/(8 f_contact) and 1/(100 n0), "
+           "at most 1.5 ms for freight trains on a smooth track (the built-in wagons and locomotive: 1.5 ms) and 1 ms "
+           "otherwise (irregularities, a rail profile, sprung mass, wheelset; bench/bench_step.py)", 1.0e-6, 1.0e-2),
         _k("end_time", "float", 0.0, "s", "simulated time, 0 = until the last axle has left plus after_time", 0.0, 3600.0),
         _k("after_time", "float", 0.5, "s", "free vibration after the last axle has left", 0.0, 600.0),
         _k("spectral_radius", "float", 0.6, "-", "generalized-alpha spectral radius at infinite frequency", 0.0, 1.0),
-        _k("output_step", "float", 0.0, "s", "sampling interval of the outputs, taken to the nearest whole number of time steps; 0 = automatic (every step; 2 ms for freight trains)", 0.0, 10.0),
+        _k("output_step", "float", 0.0, "s", "sampling interval of the outputs, taken to the nearest whole number of time steps; 0 = automatic (every step; for freight trains every k-th step, k the most steps within 2 ms)", 0.0, 10.0),
         _k("gravity", "float", G_STANDARD, "m s-2", "gravitational acceleration (dead load; default standard "
            "gravity, the value that converts the wagon masses to axle loads)", 0.0, 100.0),
     ]},
@@ -404,22 +406,50 @@ def resolve(raw: dict) -> dict:
     trains.resolve_axles(resolved["train"])  # fills axle_positions/axle_loads, checks consistency
     if resolved["motion"]["start_position"] is None:
         resolved["motion"]["start_position"] = FREIGHT_RUN_IN if resolved["train"]["kind"] == "freight" else 0.0
-    if resolved["solver"]["time_step"] is None:
-        multibody = resolved["train"]["kind"] in MULTIBODY_KINDS
-        # the modal span integrates exactly: its step only samples the moving load, 2 ms (peaks
-        # -0.03 % against 1 ms on the HSLM benchmark, bench/bench_hslm.py) within 1/(100 n0)
-        h = 1.0e-3
-        if resolved["bridge"]["model"] == "modal":
-            from bridgetrain.models.span import SpanParameters
-            h = min(2.0e-3, 1.0 / (100.0 * SpanParameters.from_config(resolved["bridge"]).vertical_frequency(1)))
-        resolved["solver"]["time_step"] = 1.0e-3 if multibody else h
     _check_profile(resolved["track"])
     _check_profile_files(resolved["nonlinear"])
-    _cross_checks(resolved)
+    spec = None
     if resolved["train"]["kind"] in MULTIBODY_KINDS:
-        from bridgetrain.models.train_builder import check_vehicle, vehicle_spec
-        check_vehicle(resolved, vehicle_spec(resolved)[0])
+        from bridgetrain.models.train_builder import vehicle_spec
+        spec = vehicle_spec(resolved)[0]
+    if resolved["solver"]["time_step"] is None:
+        resolved["solver"]["time_step"] = default_time_step(resolved, spec)
+    _cross_checks(resolved)
+    if spec is not None:
+        from bridgetrain.models.train_builder import check_vehicle
+        check_vehicle(resolved, spec)
     return resolved
+
+
+# s, the steps the multibody default is chosen from: the largest that the wheel-rail contact
+# (1/(8 f_contact)) and the span (1/(100 n0)) allow, at most 1.5 ms for freight trains on a smooth
+# track and 1 ms otherwise. Step study (bench/bench_step.py, against half the step): R1 on a smooth
+# track at 1.5 ms within 0.3 % (EN deck acceleration, dQ/Q, deflection, M_y; linear and every
+# nonlinear element); 1.5 ms is not enough where the wheels are excited: a 2 mm rail step gave EN
+# +6.5 %, dQ/Q -2.1 % (1 ms: +2.3 %, +0.7 %), the wheelset's flange contact dQ/Q -5.4 % (1 ms
+# -1.4 %), the VBI sprung mass EN -2.5 % (1 ms -0.7 %)
+MULTIBODY_STEPS = (1.5e-3, 1.25e-3, 1.0e-3, 7.5e-4, 5.0e-4, 2.5e-4, 1.0e-4)
+SMOOTH_FREIGHT_STEP = 1.5e-3    # s, the largest default for freight trains on a smooth track
+EXCITED_STEP = 1.0e-3           # s, the largest default otherwise
+
+
+def default_time_step(cfg: dict, spec=None) -> float:
+    """The default integration step [s]: moving forces 1 ms; the modal span's exact integration
+    2 ms within 1/(100 n0) (its step only samples the moving load: peaks -0.03 % against 1 ms on
+    the HSLM benchmark, bench/bench_hslm.py); vehicles with bodies (``spec``, their VehicleSpec)
+    the largest of MULTIBODY_STEPS within 1/(8 f_contact), 1/(100 n0) (n0 the span's first
+    vertical frequency [Hz]) and SMOOTH_FREIGHT_STEP for a freight train on a smooth track (no
+    irregularity, no rail profile), EXCITED_STEP for anything else."""
+    from bridgetrain.models.span import SpanParameters
+    h_span = 1.0 / (100.0 * SpanParameters.from_config(cfg["bridge"]).vertical_frequency(1))
+    if spec is None:
+        return min(2.0e-3, h_span) if cfg["bridge"]["model"] == "modal" else 1.0e-3
+    from bridgetrain.models.train_builder import contact_step_limit
+    track = cfg["track"]
+    smooth = track["irregularity"] == "none" and track["profile_x"] is None
+    cap = SMOOTH_FREIGHT_STEP if cfg["train"]["kind"] == "freight" and smooth else EXCITED_STEP
+    limit = min(h_span, contact_step_limit(spec)[0], cap)
+    return next((h for h in MULTIBODY_STEPS if h <= limit * (1.0 + 1e-9)), limit)
 
 
 def _check_profile(track: dict) -> None:

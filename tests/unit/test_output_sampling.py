@@ -12,8 +12,9 @@ import bridgetrain as bt
 from bridgetrain.system import sensor_period
 
 
-@pytest.mark.parametrize("solver,interval", [({"end_time": 0.8127}, 0.8127 / 813 * 2),
-                                             ({"end_time": 0.05, "time_step": 1.5e-3}, 0.05 / 33)])
+@pytest.mark.parametrize("solver,interval", [({"end_time": 0.8127, "time_step": 1e-3}, 0.8127 / 813 * 2),
+                                             ({"end_time": 0.05, "time_step": 1.5e-3}, 0.05 / 33),
+                                             ({"end_time": 0.8127}, 0.8127 / 542)])      # default 1.5 ms: every step
 def test_samples_are_evenly_spaced(solver, interval):
     r = bt.run(bt.Case.from_dict({"train": {"kind": "freight", "wagons": 1}, "motion": {"speed": "60 km/h"},
                                   "solver": solver}))

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bridgetrain.components.base import Component, Context
+from bridgetrain.models.rigid import carried_load, lump, rotation_xyz
 from bridgetrain.models.train_builder import vehicle_spec
 from bridgetrain.catalogue import declare, series
 
@@ -19,13 +20,14 @@ declare("Vehicles", "train/bodies/velocity", "m s-1", ("time", "body", "componen
 declare("Vehicles", "train/bodies/acceleration", "m s-2", ("time", "body", "component"),
         "COG acceleration, global x,y,z; attr names")
 declare("Vehicles", "train/connections/{kind}/force", "N", ("time", "element", "component"),
-        "force of a linear connection on its first body (attr body0), axes of that body; total (static included)")
+        "force of a linear connection on its first body (attr body0), axes of that body; total (static included); "
+        "for a rigid one (a rigid cargo) the carried part's Newton-Euler load m (g - a)")
 declare("Vehicles", "train/connections/{kind}/moment", "N m", ("time", "element", "component"),
-        "moment of a linear connection on its first body (attr body0), axes of that body")
+        "moment of a linear connection on its first body (attr body0), axes of that body, about the connection point")
 declare("Vehicles", "train/couplers/force", "N", ("time", "coupler"),
         "coupler force, longitudinal, tension positive (with clearances: slack and draft gear); attr names")
 
-FREIGHT_OUTPUT_STEP = 2e-3   # s, default sampling of freight-train runs (500 Hz)
+FREIGHT_OUTPUT_STEP = 2e-3   # s, default sampling of freight-train runs: every k-th step, k h <= 2 ms (>= 500 Hz)
 
 
 @dataclass(frozen=True)
@@ -52,8 +54,11 @@ class Vehicles(Component):
         self.rail_height = case.config["bridge"]["rail_height"]
         self.gravity = case.config["solver"]["gravity"]
         out = case.config["solver"]["output_step"]
-        self.output_step = out if out > 0 else (FREIGHT_OUTPUT_STEP if case.config["train"]["kind"] == "freight"
-                                                else 0.0)
+        if out > 0 or case.config["train"]["kind"] != "freight":
+            self.output_step = out
+        else:       # the most steps within FREIGHT_OUTPUT_STEP (1.5 ms: every step; 1 ms: every 2nd)
+            h = case.config["solver"]["time_step"]
+            self.output_step = h * max(1, int(FREIGHT_OUTPUT_STEP / h + 1e-9))
         self.index = self.spec.body_index()
         self.x0 = np.array([b.position[0] for b in self.spec.bodies])
         self.ws_bodies = np.array([self.index[n] for n in self.spec.wheelsets], dtype=int)
@@ -63,16 +68,28 @@ class Vehicles(Component):
         self.ground = int(ctx["span"].handles.ground)
         self.ground_coordinate = system.add_ground_coordinate()
         self.lift = np.array([0.0, 0.0, self.rail_height])
-        self.positions = np.array([np.add(b.position, self.lift) for b in self.spec.bodies])
-        self.nodes, self.bodies = [], []
-        for b, p in zip(self.spec.bodies, self.positions):
-            node, body = system.add_rigid_body(p, b.mass, [*b.inertia, 0, 0, 0])
+        bodies = self.spec.bodies
+        # a rigid connection (stiffness None) lumps its second body into its first (models/rigid.py)
+        self.rigid = [c for c in self.spec.connections if c.stiffness is None]
+        host_of = {c.body1: c.body0 for c in self.rigid}
+        self.host = np.array([self.index[host_of.get(b.name, b.name)] for b in bodies], dtype=int)
+        self.positions = np.array([np.add(bodies[h].position, self.lift) for h in self.host])
+        self.nodes, self.bodies = [0] * len(bodies), [0] * len(bodies)
+        for k, b in enumerate(bodies):
+            if self.host[k] != k:
+                continue
+            parts = [bodies[i] for i in np.flatnonzero(self.host == k) if i != k]
+            mass, com, inertia = lump(b, parts)
+            node, body = system.add_rigid_body(self.positions[k], mass, inertia, com if parts else None)
             if self.gravity:
                 system.add_gravity(body, self.gravity)
-            self.nodes.append(node)
-            self.bodies.append(body)
+            self.nodes[k], self.bodies[k] = node, body
+        for k in np.flatnonzero(self.host != np.arange(len(bodies))):   # a carried part: its host's items
+            self.nodes[k], self.bodies[k] = self.nodes[self.host[k]], self.bodies[self.host[k]]
         self.connections = []
         for c in self.spec.connections:
+            if c.stiffness is None:
+                continue
             m0, m1 = self.frames(system, c.body0, c.body1, c.position)
             self.connections.append(Connection(c, system.add_spring_damper(m0, m1, np.diag(c.stiffness),
                                                                            np.diag(c.damping))))
@@ -80,6 +97,10 @@ class Vehicles(Component):
         ctx.parts["vehicles"] = self
 
     # --- geometry helpers for the components built on the vehicles ---------------------
+    def part_offset(self, k: int) -> np.ndarray:
+        """COG of body k from its host's COG [m] (0 for a body that is its own host)."""
+        return np.subtract(self.spec.bodies[k].position, self.spec.bodies[self.host[k]].position)
+
     def local_points(self, body0: str, body1: str, position) -> tuple[int, int, np.ndarray, np.ndarray]:
         """(body0 index, body1 index, local point on body 0, on body 1) [m] of a global point of
         the spec (top of rail at z = 0)."""
@@ -99,8 +120,13 @@ class Vehicles(Component):
         self.x_index = np.array([system.node_index(n) for n in self.nodes], dtype=int)
 
     def add_sensors(self, system) -> None:
-        self.s_body = {v: [system.node_sensor(n, v) for n in self.nodes]
+        self.s_body = {v: [system.node_sensor(n, v) if self.host[k] == k or v == "Rotation" else
+                           system.body_sensor(self.bodies[k], self.part_offset(k), v) for k, n in enumerate(self.nodes)]
                        for v in ("Displacement", "Rotation", "Velocity", "Acceleration")}
+        # a carried part's load on its host needs the host's angular velocity and acceleration
+        self.s_spin = {h: (system.node_sensor(self.nodes[h], "AngularVelocity"),
+                           system.node_sensor(self.nodes[h], "AngularAcceleration"))
+                       for h in {int(self.host[self.index[c.body1]]) for c in self.rigid}}
         self.s_conn = [(system.object_sensor(c.index, "ForceLocal"), system.object_sensor(c.index, "TorqueLocal"))
                        for c in self.connections]
 
@@ -179,10 +205,33 @@ class Vehicles(Component):
                      "body0": [self.connections[k].spec.body0 for k in idx]}
             ds[f"train/connections/{kind}/force"] = series(f"train/connections/{kind}/force", f, attrs)
             ds[f"train/connections/{kind}/moment"] = series(f"train/connections/{kind}/moment", m, attrs)
+        for kind, idx in self.rigid_kinds():
+            f, m = zip(*[self.carried_load(system, self.rigid[k]) for k in idx])
+            attrs = {"names": [self.rigid[k].name for k in idx], "body0": [self.rigid[k].body0 for k in idx]}
+            ds[f"train/connections/{kind}/force"] = series(f"train/connections/{kind}/force", np.stack(f, axis=1), attrs)
+            ds[f"train/connections/{kind}/moment"] = series(f"train/connections/{kind}/moment", np.stack(m, axis=1), attrs)
         if "coupler" in kinds:
             ds["train/couplers/force"] = series("train/couplers/force", -ds["train/connections/coupler/force"].data[:, :, 0],
                                                 {"names": self.coupler_names})
         return ds
+
+
+    def rigid_kinds(self) -> list:
+        """[(kind, indices into self.rigid)] of the rigid connections, in first-seen order."""
+        kinds = {}
+        for k, c in enumerate(self.rigid):
+            kinds.setdefault(c.kind, []).append(k)
+        return list(kinds.items())
+
+    def carried_load(self, system, c) -> tuple[np.ndarray, np.ndarray]:
+        """(force, moment) (n, 3) of rigid connection ``c`` on its first body (the host), host
+        axes, about the connection point: the carried part's Newton-Euler load (models/rigid.py)
+        from the recorded kinematics; total (its weight included)."""
+        part, host = self.index[c.body1], self.index[c.body0]
+        rotation = rotation_xyz(self.hist(system, self.s_body["Rotation"][host]))
+        omega, alpha = (self.hist(system, s) for s in self.s_spin[host])
+        acceleration = self.hist(system, self.s_body["Acceleration"][part])
+        return carried_load(self.spec.bodies[part], c.position, self.gravity, rotation, acceleration, omega, alpha)
 
 
 class Guidance(Component):

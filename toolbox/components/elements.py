@@ -68,15 +68,15 @@ class GapElements(Component):
         ctx.parts["gaps"] = self
 
     def add_sensors(self, system) -> None:
-        self.s_nl = [(system.object_sensor(e.element.connector, "Force"),
-                      system.object_sensor(e.element.connector, "Displacement"),
+        # coordinate and rate only: the force comes from the reference law (outputs)
+        self.s_nl = [(system.object_sensor(e.element.connector, "Displacement"),
                       system.object_sensor(e.element.connector, "Velocity")) for e in self.elements]
 
     def outputs(self, system, t, earlier: dict) -> dict:
         ds = {}
         for kind, idx, specs in by_kind(self.elements):
-            s_val = np.column_stack([system.history(self.s_nl[k][1])[1][:, 0] for k in idx])
-            v_val = np.column_stack([system.history(self.s_nl[k][2])[1][:, 0] for k in idx])
+            s_val = np.column_stack([system.history(self.s_nl[k][0])[1][:, 0] for k in idx])
+            v_val = np.column_stack([system.history(self.s_nl[k][1])[1][:, 0] for k in idx])
             force = np.column_stack([np.vectorize(sp.gap.force)(s_val[:, j], v_val[:, j]) for j, sp in enumerate(specs)])
             attrs = {"names": [sp.name for sp in specs], "body1": [sp.body1 for sp in specs]}
             if kind == "coupler":
@@ -160,8 +160,7 @@ class FrictionElements(Component):
         raise KeyError(f"friction source {name!r} is neither a connection nor a gap element")
 
     def add_sensors(self, system) -> None:
-        self.s_fr = [(system.object_sensor(e.element.connector, "Force"),
-                      system.object_sensor(e.element.connector, "Velocity")) for e in self.elements]
+        self.s_fr = [system.object_sensor(e.element.connector, "Force") for e in self.elements]
 
     def update_limits(self, system) -> None:
         """Limits from each element's rule at its source's current normal force."""
@@ -224,7 +223,7 @@ class FrictionElements(Component):
         ds = {}
         limits = self.limits_at(t)
         for kind, idx, specs in by_kind(self.elements):
-            force = np.column_stack([system.history(self.s_fr[k][0])[1][:, 0] for k in idx])
+            force = np.column_stack([system.history(self.s_fr[k])[1][:, 0] for k in idx])
             limit = limits[:, idx]
             attrs = {"names": [sp.name for sp in specs]}
             ds[f"train/connections/{kind}/force"] = series(f"train/connections/{kind}/force", force, attrs)

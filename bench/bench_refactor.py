@@ -1,11 +1,13 @@
-"""Before/after wall time of the component refactor, measured in one run.
+"""Before/after wall time of two installed versions, measured in one run.
 
-Usage: python bench/bench_refactor.py PYTHON_BEFORE PYTHON_AFTER
+Usage: python bench/bench_refactor.py PYTHON_BEFORE PYTHON_AFTER [--same-elements]
 Each interpreter has one bridgetrain installed (e.g. the commit before the change in its own
 venv, and this tree). The cases (R1 linear, R1 with every nonlinear element, one HSLM-A1
-crossing of the default span) run alternately, before/after, each in a fresh process on one
-core, interleaved, best of ``repeats``; prints the wall times and the after/before ratios
-(goal: within 5 %).
+crossing of the default span), each at its version's defaults, run alternately, before/after,
+each in a fresh process on one core, interleaved, best of ``repeats``; prints the wall times,
+the after/before ratios and wall/simulated time. ``--same-elements``: the nonlinear R1 once more
+without the element families added by the component refactor (side-bearer friction), for the
+refactor's own cost (goal then: within 5 %).
 """
 from __future__ import annotations
 
@@ -38,7 +40,7 @@ def measure(python: str, case: dict, without_families: bool = False) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def main(before: str, after: str, repeats: int = 2) -> None:
+def main(before: str, after: str, repeats: int = 2, same_elements: bool = False) -> None:
     for name, case in CASES.items():
         runs = {"before": [], "after": []}
         for _ in range(repeats):   # interleaved, so a drift of the machine's speed hits both
@@ -47,7 +49,7 @@ def main(before: str, after: str, repeats: int = 2) -> None:
         b, a = (min(runs[k], key=lambda r: r["wall"]) for k in ("before", "after"))
         print(f"{name}: before {b['wall']:.2f} s, after {a['wall']:.2f} s for {a['simulated']:.2f} s simulated "
               f"(after/before {a['wall'] / b['wall']:.3f}; wall/simulated {a['wall'] / a['simulated']:.2f})", flush=True)
-        if "nonlinear" in case:   # the same elements as before: the refactor's own cost
+        if same_elements and "nonlinear" in case:   # the same elements as before: the refactor's own cost
             runs = {"before": [], "after": []}
             for _ in range(repeats):
                 runs["before"].append(measure(before, case))
@@ -58,4 +60,4 @@ def main(before: str, after: str, repeats: int = 2) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main(sys.argv[1], sys.argv[2], same_elements="--same-elements" in sys.argv)

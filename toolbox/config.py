@@ -191,8 +191,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("time_step", "float", None, "s", "integration time step; default 1e-3 s for moving forces, "
            "2e-3 s on the modal span (exact integration: the step only samples the moving load), for vehicles "
            "with bodies the largest of 1.5, 1.25, 1, 0.75, 0.5 ... ms within 1/(8 f_contact) and 1/(100 n0), "
-           "at most 1.5 ms for freight trains on a smooth track (the built-in wagons and locomotive: 1.5 ms) and 1 ms "
-           "otherwise (irregularities, a rail profile, sprung mass, wheelset; bench/bench_step.py)", 1.0e-6, 1.0e-2),
+           "at most 1.5 ms for freight trains on a smooth track (the built-in wagons and locomotive: 1.5 ms), 1 ms for "
+           "the sprung mass, 0.5 ms on an excited track (irregularities, a rail profile) and for the wheelset "
+           "(bench/bench_step.py)", 1.0e-6, 1.0e-2),
         _k("end_time", "float", 0.0, "s", "simulated time, 0 = until the last axle has left plus after_time", 0.0, 3600.0),
         _k("after_time", "float", 0.5, "s", "free vibration after the last axle has left", 0.0, 600.0),
         _k("spectral_radius", "float", 0.6, "-", "generalized-alpha spectral radius at infinite frequency", 0.0, 1.0),
@@ -422,15 +423,18 @@ def resolve(raw: dict) -> dict:
 
 
 # s, the steps the multibody default is chosen from: the largest that the wheel-rail contact
-# (1/(8 f_contact)) and the span (1/(100 n0)) allow, at most 1.5 ms for freight trains on a smooth
-# track and 1 ms otherwise. Step study (bench/bench_step.py, against half the step): R1 on a smooth
-# track at 1.5 ms within 0.3 % (EN deck acceleration, dQ/Q, deflection, M_y; linear and every
-# nonlinear element); 1.5 ms is not enough where the wheels are excited: a 2 mm rail step gave EN
-# +6.5 %, dQ/Q -2.1 % (1 ms: +2.3 %, +0.7 %), the wheelset's flange contact dQ/Q -5.4 % (1 ms
-# -1.4 %), the VBI sprung mass EN -2.5 % (1 ms -0.7 %)
+# (1/(8 f_contact)) and the span (1/(100 n0)) allow, at most SMOOTH_FREIGHT_STEP for freight trains
+# on a smooth track, SMOOTH_STEP for the sprung mass on a smooth track and EXCITED_STEP where the
+# wheels are excited (irregularities, a rail profile) and for the single wheelset (its flange).
+# Step study (bench/bench_step.py, each at h and h/2): freight on a smooth track at 1.5 ms within
+# 0.6 % (R1 linear and every nonlinear element, 3 braking wagons, 2ES6 + 5 wagons, 10 empty
+# wagons: EN deck acceleration, dQ/Q, deflection, M_y); a 2 mm rail step at 1 ms EN +4.7 %, dQ/Q
+# +5.0 %, at 0.5 ms +0.9 %, -0.4 %; the wheelset's dQ/Q -2.2 % at 1 ms, -0.9 % at 0.5 ms; the VBI
+# sprung mass EN -1.0 % at 1 ms
 MULTIBODY_STEPS = (1.5e-3, 1.25e-3, 1.0e-3, 7.5e-4, 5.0e-4, 2.5e-4, 1.0e-4)
-SMOOTH_FREIGHT_STEP = 1.5e-3    # s, the largest default for freight trains on a smooth track
-EXCITED_STEP = 1.0e-3           # s, the largest default otherwise
+SMOOTH_FREIGHT_STEP = 1.5e-3    # s
+SMOOTH_STEP = 1.0e-3            # s
+EXCITED_STEP = 5.0e-4           # s
 
 
 def default_time_step(cfg: dict, spec=None) -> float:
@@ -438,8 +442,9 @@ def default_time_step(cfg: dict, spec=None) -> float:
     2 ms within 1/(100 n0) (its step only samples the moving load: peaks -0.03 % against 1 ms on
     the HSLM benchmark, bench/bench_hslm.py); vehicles with bodies (``spec``, their VehicleSpec)
     the largest of MULTIBODY_STEPS within 1/(8 f_contact), 1/(100 n0) (n0 the span's first
-    vertical frequency [Hz]) and SMOOTH_FREIGHT_STEP for a freight train on a smooth track (no
-    irregularity, no rail profile), EXCITED_STEP for anything else."""
+    vertical frequency [Hz]) and the cap of its excitation: on a smooth track (no irregularity,
+    no rail profile) SMOOTH_FREIGHT_STEP for freight trains, SMOOTH_STEP for the sprung mass;
+    EXCITED_STEP on an excited track and for the single wheelset."""
     from bridgetrain.models.span import SpanParameters
     h_span = 1.0 / (100.0 * SpanParameters.from_config(cfg["bridge"]).vertical_frequency(1))
     if spec is None:
@@ -447,7 +452,9 @@ def default_time_step(cfg: dict, spec=None) -> float:
     from bridgetrain.models.train_builder import contact_step_limit
     track = cfg["track"]
     smooth = track["irregularity"] == "none" and track["profile_x"] is None
-    cap = SMOOTH_FREIGHT_STEP if cfg["train"]["kind"] == "freight" and smooth else EXCITED_STEP
+    kind = cfg["train"]["kind"]
+    cap = EXCITED_STEP if not smooth or kind == "wheelset" else \
+        SMOOTH_FREIGHT_STEP if kind == "freight" else SMOOTH_STEP
     limit = min(h_span, contact_step_limit(spec)[0], cap)
     return next((h for h in MULTIBODY_STEPS if h <= limit * (1.0 + 1e-9)), limit)
 

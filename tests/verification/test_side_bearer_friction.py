@@ -82,7 +82,7 @@ def test_side_bearer_sticks_then_slides_at_mu_n():
     system.solve_dynamic(3.0, 1e-3, 0.6, 1e-2)
     t, x = system.history(x_sensor)
     x = x[:, 0] - x[0, 0]
-    _, f = system.history(frictions.s_fr[0][0])
+    _, f = system.history(frictions.s_fr[0])
     f = np.abs(f[:, 0])
     push_force = rate * t
     sticking = push_force < 0.95 * MU * n

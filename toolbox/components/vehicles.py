@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bridgetrain.components.base import Component, Context
+from bridgetrain.errors import ParameterError
 from bridgetrain.models.rigid import carried_load, lump, rotation_xyz
 from bridgetrain.models.train_builder import vehicle_spec
 from bridgetrain.catalogue import declare, series
@@ -72,6 +73,9 @@ class Vehicles(Component):
         # a rigid connection (stiffness None) lumps its second body into its first (models/rigid.py)
         self.rigid = [c for c in self.spec.connections if c.stiffness is None]
         host_of = {c.body1: c.body0 for c in self.rigid}
+        if set(host_of) & set(host_of.values()) or len(host_of) < len(self.rigid):
+            raise ParameterError("rigid connections", sorted(host_of),
+                                 "each carried body on one host that is not carried itself")
         self.host = np.array([self.index[host_of.get(b.name, b.name)] for b in bodies], dtype=int)
         self.positions = np.array([np.add(bodies[h].position, self.lift) for h in self.host])
         self.nodes, self.bodies = [0] * len(bodies), [0] * len(bodies)
@@ -214,7 +218,6 @@ class Vehicles(Component):
             ds["train/couplers/force"] = series("train/couplers/force", -ds["train/connections/coupler/force"].data[:, :, 0],
                                                 {"names": self.coupler_names})
         return ds
-
 
     def rigid_kinds(self) -> list:
         """[(kind, indices into self.rigid)] of the rigid connections, in first-seen order."""

@@ -199,32 +199,23 @@ class Vehicles(Component):
         ds["train/bodies/acceleration"] = series(
             "train/bodies/acceleration", np.stack([self.hist(system, s) for s in self.s_body["Acceleration"]], axis=1),
             names)
+        # every connection's (spec, force, moment): linear ones from their sensors, rigid ones
+        # from the carried part's Newton-Euler load; grouped by kind
+        loads = [(c.spec, self.hist(system, f), self.hist(system, m)) for c, (f, m) in zip(self.connections, self.s_conn)]
+        loads += [(c, *self.carried_load(system, c)) for c in self.rigid]
         kinds = {}
-        for k, c in enumerate(self.connections):
-            kinds.setdefault(c.spec.kind, []).append(k)
-        for kind, idx in kinds.items():
-            f = np.stack([self.hist(system, self.s_conn[k][0]) for k in idx], axis=1)
-            m = np.stack([self.hist(system, self.s_conn[k][1]) for k in idx], axis=1)
-            attrs = {"names": [self.connections[k].spec.name for k in idx],
-                     "body0": [self.connections[k].spec.body0 for k in idx]}
-            ds[f"train/connections/{kind}/force"] = series(f"train/connections/{kind}/force", f, attrs)
-            ds[f"train/connections/{kind}/moment"] = series(f"train/connections/{kind}/moment", m, attrs)
-        for kind, idx in self.rigid_kinds():
-            f, m = zip(*[self.carried_load(system, self.rigid[k]) for k in idx])
-            attrs = {"names": [self.rigid[k].name for k in idx], "body0": [self.rigid[k].body0 for k in idx]}
-            ds[f"train/connections/{kind}/force"] = series(f"train/connections/{kind}/force", np.stack(f, axis=1), attrs)
-            ds[f"train/connections/{kind}/moment"] = series(f"train/connections/{kind}/moment", np.stack(m, axis=1), attrs)
+        for load in loads:
+            kinds.setdefault(load[0].kind, []).append(load)
+        for kind, group in kinds.items():
+            attrs = {"names": [spec.name for spec, _, _ in group], "body0": [spec.body0 for spec, _, _ in group]}
+            ds[f"train/connections/{kind}/force"] = series(f"train/connections/{kind}/force",
+                                                           np.stack([f for _, f, _ in group], axis=1), attrs)
+            ds[f"train/connections/{kind}/moment"] = series(f"train/connections/{kind}/moment",
+                                                            np.stack([m for _, _, m in group], axis=1), attrs)
         if "coupler" in kinds:
             ds["train/couplers/force"] = series("train/couplers/force", -ds["train/connections/coupler/force"].data[:, :, 0],
                                                 {"names": self.coupler_names})
         return ds
-
-    def rigid_kinds(self) -> list:
-        """[(kind, indices into self.rigid)] of the rigid connections, in first-seen order."""
-        kinds = {}
-        for k, c in enumerate(self.rigid):
-            kinds.setdefault(c.kind, []).append(k)
-        return list(kinds.items())
 
     def carried_load(self, system, c) -> tuple[np.ndarray, np.ndarray]:
         """(force, moment) (n, 3) of rigid connection ``c`` on its first body (the host), host

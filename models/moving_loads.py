@@ -20,7 +20,7 @@ def add_equivalent_loads(geometry, x, y, z, force, forces, moments) -> None:
     ``forces``/``moments`` (N, 3) as their statically equivalent force and moment M = r x F at the
     reference point of the segment carrying each x (r from that point)."""
     seg = geometry.segment_of(x)
-    rx, ry, rz = x - geometry.x_ref[seg], np.broadcast_to(y, x.shape), np.broadcast_to(z, x.shape)
+    rx, ry, rz = x - geometry.x_ref[seg], y, z      # y, z: scalars or (n,)
     fx, fy, fz = force[:, 0], force[:, 1], force[:, 2]
     n = forces.shape[0]     # sums per segment in input order, as np.add.at (bincount: one pass each)
     for k, (f, m) in enumerate(((fx, ry * fz - rz * fy), (fy, rz * fx - rx * fz), (fz, rx * fy - ry * fx))):

@@ -85,6 +85,20 @@ def characteristic_length(kernel_: RailKernel) -> float:
 
 
 
+def grid_interpolate(table: np.ndarray, x0: float, h: float, x) -> np.ndarray:
+    """Rows of ``table`` (n_grid, ...) given on the grid x_k = x0 + k h, interpolated linearly at
+    the points x (n,): (n, ...); points off the grid get zeros."""
+    k = (np.asarray(x, dtype=float) - x0) / h
+    i = np.floor(k).astype(int)
+    last = table.shape[0] - 2
+    inside = (i >= 0) & (i <= last)
+    i = np.minimum(np.maximum(i, 0), last)
+    t = k - i       # weights 1 - t and t inside the grid, 0 and 0 off it
+    shape = (-1,) + (1,) * (table.ndim - 1)
+    w0, w1 = np.where(inside, 1.0 - t, 0.0).reshape(shape), np.where(inside, t, 0.0).reshape(shape)
+    return w0 * table[i] + w1 * table[i + 1]
+
+
 GRID_STEP = 0.025   # m, spacing of the precomputed rail-line rows (linear interpolation between them)
 
 
@@ -113,13 +127,7 @@ class RailLineRows:
 
     def at(self, x: np.ndarray) -> np.ndarray:
         """The rows interpolated at the points x (n, N, 7); points off the grid get zeros."""
-        k = (np.asarray(x, dtype=float) - self.x0) / self.h
-        i = np.floor(k).astype(int)
-        inside = (i >= 0) & (i < self.table.shape[0] - 1)
-        i = np.clip(i, 0, self.table.shape[0] - 2)
-        t = np.where(inside, k - i, 0.0)[:, None, None]
-        keep = inside[:, None, None]
-        return np.where(keep, (1.0 - t) * self.table[i] + t * self.table[i + 1], 0.0)
+        return grid_interpolate(self.table, self.x0, self.h, x)
 
     def row(self, name: str) -> np.ndarray:
         """One row table (n_grid, N) by name."""

@@ -224,11 +224,11 @@ class SpanGeometry:
         return np.isin(np.arange(n), self.pairs[:, 0]) & np.isin(np.arange(n), self.pairs[:, 1])
 
     def segment_of(self, x) -> np.ndarray:
-        """Index of the segment carrying the girder point(s) at x [m] (x inside [0, L]; at a
-        cut, the segment after it)."""
+        """Index of the segment carrying the girder point(s) at x [m] (at a cut, the segment
+        after it; points before the span get the first segment, points after it the last)."""
         if self.uniform:    # the uniform chain's formula (bit-identical results at the cuts)
             n = self.x_ref.size
-            return np.clip(np.floor((np.asarray(x) + 0.5 * self.d) / self.d).astype(int), 0, n - 1)
+            return np.minimum(np.maximum(np.floor((np.asarray(x) + 0.5 * self.d) / self.d).astype(int), 0), n - 1)
         return np.searchsorted(self.hi[:-1], np.asarray(x), side="right")
 
 

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from bridgetrain.errors import ParameterError
 
 
@@ -48,9 +50,9 @@ def centre_plate_torque(mu: float, normal_force: float, radius: float) -> float:
     return 2.0 / 3.0 * mu * normal_force * radius
 
 
-def wedge_friction_force(mu: float, spring_force: float, angle: float, compression: bool) -> float:
+def wedge_friction_force(mu, spring_force, angle, compression):
     """Friction force of a massless wedge damper [N] (shared/reference README):
-    mu Q / (tan a - mu) in compression, mu Q / (tan a + mu) in extension; angle a [rad]."""
-    import math
-    t = math.tan(angle)
-    return mu * spring_force / (t - mu) if compression else mu * spring_force / (t + mu)
+    mu Q / (tan a - mu) in compression, mu Q / (tan a + mu) in extension; angle a [rad].
+    Scalars or numpy arrays (element-wise)."""
+    t = np.tan(angle)
+    return np.where(compression, mu * spring_force / (t - mu), mu * spring_force / (t + mu))

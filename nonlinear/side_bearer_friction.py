@@ -25,7 +25,7 @@ DEFAULT_MU = 0.25                 # -, E (see the module docstring)
 DEFAULT_STICKING_STIFFNESS = 2e7  # N/m, E
 
 
-@friction_rule("side_bearer")
+@friction_rule("side_bearer", arrays=True)
 def side_bearer_limit(params: dict, normal: float, _closing: bool) -> float:
     """Side-bearer sliding friction mu N [N] (params mu), N the bearer's vertical force."""
     return params["mu"] * normal

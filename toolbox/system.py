@@ -374,16 +374,20 @@ class System:
         the last step: their data coordinates, which Exudyn's contact sets to the gap after each
         step (equal to the ``Distance`` output until a marker moves), read in one call without
         the per-object output vector Exudyn allocates."""
-        index = self._first_index(self.mbs.systemData.GetObjectLTGData, [c.contact for c in contacts])
+        index = self._first_index(self.mbs.systemData.GetObjectLTGData, contacts, lambda c: c.contact)
         return np.asarray(self.mbs.systemData.GetDataCoordinates())[index]
 
-    def _first_index(self, ltg, objects) -> np.ndarray:
-        """Each object's first coordinate index in its vector (``ltg``: Exudyn's GetObjectLTG...),
-        cached per list of objects."""
-        key = (ltg.__name__, tuple(int(o) for o in objects))
-        if key not in self._indices:
-            self._indices[key] = np.array([ltg(int(o))[0] for o in objects], dtype=int)
-        return self._indices[key]
+    def _first_index(self, ltg, objects, number=int) -> np.ndarray:
+        """Each object's first coordinate index in its vector (``ltg``: Exudyn's GetObjectLTG...;
+        ``number`` maps an item of ``objects`` to its object index),
+        cached per list: callers pass the same list object every step (its identity is the key,
+        checked against the list kept with the index; building a key from its items cost more
+        than the read itself). A list changed in place after its first read is not noticed."""
+        key = (ltg.__name__, id(objects))
+        entry = self._indices.get(key)
+        if entry is None or entry[0] is not objects:
+            entry = self._indices[key] = (objects, np.array([ltg(int(number(o)))[0] for o in objects], dtype=int))
+        return entry[1]
 
     def constraint_forces(self, objects) -> np.ndarray:
         """Forces [N] of coordinate constraints (add_coordinate_constraint) at the end of the last

@@ -9,7 +9,7 @@ import numpy as np
 
 from bridgetrain.components.base import Component, Context
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
-from bridgetrain.nonlinear.friction_rules import USES_CLOSING, rule_of
+from bridgetrain.nonlinear.friction_rules import TAKES_ARRAYS, USES_CLOSING, rule_of
 from bridgetrain.nonlinear.gap import add_gap
 from bridgetrain.catalogue import declare, metric, series
 
@@ -108,6 +108,19 @@ class NormalForceSource:
 
 
 @dataclass
+class RuleGroup:
+    """The friction elements of one rule evaluated together: their indices, their sources'
+    indices, and either the rule's parameters as arrays (a rule that takes arrays: one call) or
+    None (the rule is called per element)."""
+
+    rule: object
+    uses_closing: bool
+    elements: np.ndarray
+    sources: np.ndarray
+    params: dict | None
+
+
+@dataclass
 class FrictionElement:
     """One friction element: its spec, system element, normal-force source (index into the
     component's unique sources) and limit rule."""
@@ -147,9 +160,26 @@ class FrictionElements(Component):
                 self.sources.append(source)
             self.elements.append(FrictionElement(f, el, self.sources.index(source), rule_of(f.rule),
                                                  f.rule in USES_CLOSING))
-        self.limits = {}
+        self.limits = np.full(len(self.elements), np.nan)   # as last written (NaN: never)
         self.limit_log = []    # (time [s], element, limit) as written
         self._read_plan = {}
+        self.groups = self.rule_groups()
+
+    def rule_groups(self) -> list[RuleGroup]:
+        """The elements grouped by rule, in first-seen order (RuleGroup)."""
+        by_rule = {}
+        for k, e in enumerate(self.elements):
+            by_rule.setdefault(e.spec.rule, []).append(k)
+        groups = []
+        for name, idx in by_rule.items():
+            first = self.elements[idx[0]]
+            params = None
+            if name in TAKES_ARRAYS and all(self.elements[k].spec.params.keys() == first.spec.params.keys() for k in idx):
+                params = {key: np.array([self.elements[k].spec.params[key] for k in idx])
+                          for key in first.spec.params}
+            groups.append(RuleGroup(first.rule, first.uses_closing, np.array(idx, dtype=int),
+                                    np.array([self.elements[k].source for k in idx], dtype=int), params))
+        return groups
 
     @staticmethod
     def source(veh, gaps, name: str) -> NormalForceSource:
@@ -163,17 +193,28 @@ class FrictionElements(Component):
         self.s_fr = [system.object_sensor(e.element.connector, "Force") for e in self.elements]
 
     def update_limits(self, system) -> None:
-        """Limits from each element's rule at its source's current normal force."""
-        normal = self.read(system, "force")
-        closing = self.read(system, "rate", signed=True) if any(e.uses_closing for e in self.elements) else None
-        limits = self.limits
-        for k, e in enumerate(self.elements):
-            limit = e.rule(e.spec.params, normal[e.source], e.uses_closing and closing[e.source] > 0.0)
-            last = limits.get(k)
-            if last is None or abs(limit - last) > LIMIT_CHANGE * max(last, 1.0):
-                system.set_friction_limit(e.element, limit)
-                limits[k] = limit
-                self.limit_log.append((system.time(), k, limit))
+        """Limits from each element's rule at its source's current normal force, written where
+        they changed by more than LIMIT_CHANGE."""
+        normal = np.array(self.read(system, "force"))
+        closing = np.array(self.read(system, "rate", signed=True)) > 0.0 \
+            if any(e.uses_closing for e in self.elements) else None
+        new = np.empty(len(self.elements))
+        for g in self.groups:
+            n = normal[g.sources]
+            c = closing[g.sources] if g.uses_closing else np.zeros(n.size, dtype=bool)
+            if g.params is not None:
+                new[g.elements] = g.rule(g.params, n, c)
+            else:
+                new[g.elements] = [g.rule(self.elements[k].spec.params, float(nk), bool(ck))
+                                   for k, nk, ck in zip(g.elements, n, c)]
+        last = self.limits
+        changed = np.flatnonzero(np.isnan(last) | (np.abs(new - last) > LIMIT_CHANGE * np.maximum(last, 1.0)))
+        if changed.size:
+            t = system.time()
+            for k in changed.tolist():
+                system.set_friction_limit(self.elements[k].element, new[k])
+                self.limit_log.append((t, k, float(new[k])))
+            last[changed] = new[changed]
 
     def _groups(self, which: str, wanted) -> list:
         """[(variable, component, [source index], [object])] of the wanted sources by output."""

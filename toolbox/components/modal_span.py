@@ -53,6 +53,7 @@ import numpy as np
 
 from bridgetrain.components.base import Component, Context, held
 from bridgetrain.components.span import SpanLoads
+from bridgetrain.models.rail_line import grid_interpolate
 
 CARRIER_MASS = 1.0        # kg, each rail carrier (negligible: its inertia load is in the span load)
 CARRIER_INERTIA = 0.1     # kg m2, about each axis
@@ -184,7 +185,7 @@ class ModalSpan(Component):
         length = float(geo.x_ref[-1])
         out = np.zeros((x.size, 6, self.n_ode2))
         on = np.flatnonzero((x > 0.0) & (x < length))
-        seg = geo.segment_of(np.clip(x[on], 0.0, length))
+        seg = geo.segment_of(x[on])
         lx = x[on] - geo.x_ref[seg]
         j = index[seg]
         # the segment's rigid motion at (lx, 0, 0): u + theta x (lx, 0, 0) = (u_x, u_y + th_z lx, u_z - th_y lx)
@@ -225,12 +226,7 @@ class ModalSpan(Component):
             self.table = np.concatenate([self.segment_rows(chunk) @ self.model.phi
                                          for chunk in np.array_split(grid, max(1, grid.size // 400))])
             self.table_x0 = float(grid[0])
-        k = (np.asarray(x, dtype=float) - self.table_x0) / ROW_GRID
-        i = np.floor(k).astype(int)
-        inside = (i >= 0) & (i < self.table.shape[0] - 1)
-        i = np.clip(i, 0, self.table.shape[0] - 2)
-        f = np.where(inside, k - i, 0.0)[:, None, None]
-        return np.where(inside[:, None, None], (1.0 - f) * self.table[i] + f * self.table[i + 1], 0.0)
+        return grid_interpolate(self.table, self.table_x0, ROW_GRID, x)
 
     # --- per step ------------------------------------------------------------------------
     def update(self, system, step) -> None:

@@ -62,7 +62,7 @@ class RailLine(Component):
     def _own(self, x: np.ndarray, ly: np.ndarray):
         """(v, w, dw/dx) of the straight line of the segment carrying each point (0 off the span)."""
         on = (x > 0.0) & (x < self.length)
-        seg = self.geo.segment_of(np.clip(x, 0.0, self.length))
+        seg = self.geo.segment_of(x)
         st = self.state[seg]
         lx = x - self.geo.x_ref[seg]
         w = st[:, 2] + st[:, 3] * ly - st[:, 4] * lx
@@ -86,7 +86,7 @@ class RailLine(Component):
             return dy, dz, slope, rows
         xn = x[near]
         rows[near] = self.rows.at(xn)
-        ly = np.broadcast_to(ly, x.shape)[near]
+        ly = ly[near] if np.ndim(ly) else ly
         v0, w0, s0 = self._own(xn, ly)
         # coordinates each row multiplies: w, phi_x, phi_y, phi_y, v, phi_z, phi_x (ROW_NAMES)
         values = np.einsum("nsk,sk->nk", rows[near], st[:, [2, 3, 4, 4, 1, 5, 3]])
@@ -103,9 +103,8 @@ class RailLine(Component):
         back the point force the contact element puts there; without it, q is a force Python
         applies to the wheel, e.g. the contact damping's convective part)."""
         q = np.asarray(q, dtype=float)
-        if rows is None or not np.any(q != 0.0):
+        if rows is None or not (q != 0.0).any():
             return
-        ly = np.broadcast_to(ly, q.shape)
         n = self.geo.x_ref.size
         forces, moments = np.zeros((n, 3)), np.zeros((n, 3))
         forces[:, 2] = -(q @ rows[:, :, 0])
@@ -114,7 +113,7 @@ class RailLine(Component):
         if take_back:     # + q at x on its segment: generalised forces q (1, ly, -lx) on (w, phi_x, phi_y)
             x = np.asarray(x, dtype=float)
             on = (x > 0.0) & (x < self.length)
-            seg = self.geo.segment_of(np.clip(x, 0.0, self.length))
+            seg = self.geo.segment_of(x)
             qo = np.where(on, q, 0.0)
             forces[:, 2] += np.bincount(seg, qo, n)
             moments[:, 0] += np.bincount(seg, qo * ly, n)

@@ -82,7 +82,7 @@ class SpanLoads:
         on = (x > 0.0) & (x < self.length) & np.any(force != 0.0, axis=1)
         if np.any(on):
             forces, moments = self._arrays()
-            add_equivalent_loads(self.geometry, x[on], np.broadcast_to(y, x.shape)[on], z, force[on], forces, moments)
+            add_equivalent_loads(self.geometry, x[on], y[on] if np.ndim(y) else y, z, force[on], forces, moments)
 
     def add_segment_loads(self, forces: np.ndarray, moments: np.ndarray) -> None:
         """Add per-segment force (N, 3) [N] and moment (N, 3) [N m] at the reference points (the

@@ -220,19 +220,19 @@ class WheelRailContact(Component):
         smooth rail line's (dy, dz) there (RailLine.corrections), if any; the track's
         irregularities (vertical of the rail, lateral: the rail's, the alignment at the centre)."""
         on = (x > 0.0) & (x < self.length)
-        seg = self.geo.segment_of(np.clip(x, 0.0, self.length))
+        seg = self.geo.segment_of(x)
         body = np.where(on, self.seg_bodies[seg], self.ground)
         lx = np.where(on, x - self.geo.x_ref[seg], x)
         height, ly = self.rail_surface(x, y + np.where(on, self.ecc, 0.0), side)
         if self.pose is not None:      # exact: local = R^T (p - x_ref - u) at the dead-load pose
             u, rot = self.pose
-            rel = np.column_stack([lx, ly, height]) - u[seg]
-            exact = np.einsum("nji,nj->ni", rot[seg], rel)
-            local = np.where(on[:, None], exact, np.column_stack([lx, ly, height]))
+            flat = np.array([lx, ly, height]).T
+            exact = np.einsum("nji,nj->ni", rot[seg], flat - u[seg])
+            local = np.where(on[:, None], exact, flat)
         else:
             uz, px, py = self.camber[seg].T
             dz = np.where(on, -(uz + px * ly - py * lx), 0.0)   # z of (phi x r) + u_z, small rotations
-            local = np.column_stack([lx, ly, height + dz])
+            local = np.array([lx, ly, height + dz]).T
         if rail is not None:
             local[:, 1] += rail[0]
             local[:, 2] += rail[1]
@@ -429,8 +429,9 @@ class ProfileContact(Component):
         self.table = table_from_config(case.config)
         self.mu, self.creep_law = nl["wheel_rail_friction"], nl["creep_law"]
         self.flange_stiffness = nl["flange_stiffness"]
-        self.creep_state = {}    # per wheelset: (saturation factor, K[5,1], speed) last written
+        self.creep_state = None  # (saturation factor, K[5,1], speed) (3, n_wheelsets) last written (NaN: never)
         self.creep_cache, self.kalker_cache = {}, {}
+        self.kalker_arrays = None
         self.tread_history = []  # (t, lateral tread force on each wheel [N]) at every update
 
     def build(self, system, ctx: Context) -> None:
@@ -448,6 +449,9 @@ class ProfileContact(Component):
             ws.flanges = tuple(stops)
             ws.tread_load = system.add_force(system.add_point(veh.bodies[ws.body], [0.0, 0.0, -ws.law.wheel_radius]))
         laws = [ws.law for ws in contact.wheelsets]
+        self.wheel_index = (np.array([ws.wheels[0] for ws in contact.wheelsets], dtype=int),
+                            np.array([ws.wheels[1] for ws in contact.wheelsets], dtype=int))
+        self.tread_loads = [ws.tread_load for ws in contact.wheelsets]
         self.e0 = np.array([law.contact_half_spacing for law in laws])
         self.r0 = np.array([law.wheel_radius for law in laws])
         self.q0 = np.array([law.static_wheel_load for law in laws])
@@ -469,6 +473,14 @@ class ProfileContact(Component):
             self.kalker_cache[id(law)] = law.kalker_creep()
         return self.kalker_cache[id(law)]
 
+    def kalker_coefficients(self) -> tuple[np.ndarray, np.ndarray]:
+        """(f11, f23) [N, N m] of every wheelset's law (f23 0 without spin), made on first use."""
+        if self.kalker_arrays is None:
+            laws = [ws.law for ws in self.contact.wheelsets]
+            self.kalker_arrays = (np.array([self.kalker(law)[0] for law in laws]),
+                                  np.array([self.kalker(law)[2] if law.spin else 0.0 for law in laws]))
+        return self.kalker_arrays
+
     def update(self, system, step) -> None:
         contact = self.contact
         if contact.wheelsets and step.slow_due:
@@ -483,8 +495,7 @@ class ProfileContact(Component):
         u = np.array([v[1] for v in system.outputs(connectors, "DisplacementLocal")])
         fy = np.array([v[1] for v in system.outputs(connectors, "ForceLocal")])
         mz = np.array([v[2] for v in system.outputs(connectors, "TorqueLocal")])
-        wl = np.array([ws.wheels[0] for ws in wheelsets])
-        wr = np.array([ws.wheels[1] for ws in wheelsets])
+        wl, wr = self.wheel_index
         n_left, n_right = q_wheel[wl], q_wheel[wr]
         e0, r0, q0 = self.e0, self.r0, self.q0
         secant = table.secant_conicity(u)
@@ -509,7 +520,7 @@ class ProfileContact(Component):
             contact.stiffness = np.where(changed_k, k_new, contact.stiffness)
             contact.history.append((system.time(), contact.stiffness.copy()))
         a_left, a_right = table.tread_angles(u)
-        f23 = np.array([self.kalker(ws.law)[2] if ws.law.spin else 0.0 for ws in wheelsets])
+        f11, f23 = self.kalker_coefficients()
         spin = factor * spin_lateral_force(a_left, a_right, f23, r0)
         tread_left, tread_right = n_left * np.tan(a_left) + 0.5 * spin, -n_right * np.tan(a_right) + 0.5 * spin
         f_tread = tread_left + tread_right
@@ -520,22 +531,24 @@ class ProfileContact(Component):
             self.tread_history[-1] = (t_now, on_wheel)
         else:
             self.tread_history.append((t_now, on_wheel))
-        for k, ws in enumerate(wheelsets):
+        k51 = 2 * f11 * e0 * secant / r0
+        if self.creep_state is None:
+            self.creep_state = np.full((3, k51.size), np.nan)
+        last_factor, last_k51, last_speed = self.creep_state
+        rewrite = np.isnan(last_factor) | (np.abs(factor - last_factor) > CREEP_REWRITE * last_factor) \
+            | (np.abs(k51 - last_k51) > CREEP_REWRITE * np.abs(last_k51)) | (speed != last_speed)
+        for k in np.flatnonzero(rewrite):
+            ws = wheelsets[k]
             K, D = self.creep_base(ws.law, speed)
-            f11 = self.kalker(ws.law)[0]
-            k51 = 2 * f11 * e0[k] * secant[k] / r0[k]
-            key = (factor[k], k51)
-            last = self.creep_state.get(k)
-            if last is None or abs(key[0] - last[0]) > CREEP_REWRITE * last[0] \
-                    or abs(key[1] - last[1]) > CREEP_REWRITE * abs(last[1]) or speed != last[2]:
-                K = K.copy()
-                K[5, 1] = k51
-                system.set_stiffness(ws.connector, factor[k] * K)
-                system.set_damping(ws.connector, factor[k] * D)
-                self.creep_state[k] = (key[0], key[1], speed)
-            system.set_load(ws.tread_load, [0.0, float(f_tread[k]), 0.0])
+            K = K.copy()
+            K[5, 1] = k51[k]
+            system.set_stiffness(ws.connector, factor[k] * K)
+            system.set_damping(ws.connector, factor[k] * D)
+        self.creep_state[0, rewrite], self.creep_state[1, rewrite], self.creep_state[2, rewrite] = \
+            factor[rewrite], k51[rewrite], speed
         zero = np.zeros(xs.size)
-        contact.span.loads.add(xs, zero + contact.ecc, contact.zr, np.column_stack([zero, -f_tread, zero]))
+        system.set_loads(self.tread_loads, np.array([zero, f_tread, zero]).T)
+        contact.span.loads.add(xs, contact.ecc, contact.zr, np.array([zero, -f_tread, zero]).T)
 
 
     def add_sensors(self, system) -> None:

@@ -159,7 +159,12 @@ class ModalModel:
 
 
 def modal_model(case) -> ModalModel:
-    key = repr(sorted(case.config["bridge"].items())) + repr(case.config["track"].get("eccentricity"))
+    """The modal model of the case's span, made once per span, track and kind of train in this
+    process (its unit-axle loads depend on the track's rail line and on whether the train's
+    wheels are spread by it: a key of the bridge alone let a run reuse a model of another
+    rail line, measured: DAF +0.08 %)."""
+    from bridgetrain.static_deflection import _span_key
+    key = _span_key(case)
     if key not in _SPAN_CACHE:
         _SPAN_CACHE.clear()
         _SPAN_CACHE[key] = ModalModel(case)
@@ -211,7 +216,7 @@ def run_modal(case, result) -> None:
     motion = TrainMotion(case)
     ds = result.datasets
     ds["time"] = series("time", t_out)
-    span_ds, summary = span_outputs(model, t_out, u, v, a, f_full, ds)
+    span_ds, summary = span_outputs(model, case, t_out, u, v, a, f_full, ds)
     ds.update(span_ds)
     ds.update(motion.outputs(model.system, t_out, ds))
     summary.update(motion.summary(ds))
@@ -231,10 +236,12 @@ def segment_solution(model: ModalModel, q, qd, qdd, f):
     return u, qd @ model.phi.T, qdd @ model.phi.T
 
 
-def span_outputs(model: ModalModel, t: np.ndarray, u, v, a, f, earlier: dict):
+def span_outputs(model: ModalModel, case, t: np.ndarray, u, v, a, f, earlier: dict):
     """(datasets, summary) of the span, its bearings and links from the segment coordinates'
     u, v, a (n, n_ode2) and the load f (n, n_ode2) at the output times t [s], by the
-    components' own output code (ModalSystem answers their sensors)."""
+    components' own output code (ModalSystem answers their sensors) for ``case``: the model is
+    shared by every case on the same span in this process, so its components are given the
+    case whose train and step their static values (static deflection, section envelopes) are of."""
     sol = {"t": t, "u": u, "v": v, "a": a, "objects": {}, "node_index": {}, "body_index": {}, "body_x": {}}
     span = model.span
     for n, b, i, x in zip(span.handles.nodes, span.handles.bodies, model.index, span.geometry.x_ref):
@@ -247,6 +254,7 @@ def span_outputs(model: ModalModel, t: np.ndarray, u, v, a, f, earlier: dict):
     system.solution = sol
     parts = (span, model.bearings, model.links)
     for c in parts:
+        c.case = case
         c.after_static(system)
     model.bearings.dead = np.zeros((len(model.bearings.handles), 3))    # no dead load in the modal model
     ds = {"time": earlier["time"]}

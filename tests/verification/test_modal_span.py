@@ -12,6 +12,10 @@
     (250 km/h) within 1 % as well.
 (c) The mode set: every mode below 2 max(1.5 n0, 30 Hz) and at least three per family.
 (d) Vehicles with bodies and the sliding bearings' friction on the modal span are refused.
+(e) The modal model is shared by every run on the same span in a process (a study): each run's
+    static deflection (the DAF's reference) is of its own train, equal to the influence-line
+    value of the static_deflection module for its case (1e-12; the model's components once kept
+    the first case: a 2-wagon train got the 3-wagon train's static deflection, DAF -5.7 %).
 """
 from __future__ import annotations
 
@@ -99,3 +103,19 @@ def test_modal_two_continuous_spans_match_the_segment_span():
     assert seg.ok and mod.ok, mod.message
     for key in ("max_deflection", "max_moment", "max_hogging_moment", "max_shear", "max_bearing_vertical"):
         assert mod.summary[key] == pytest.approx(seg.summary[key], rel=0.01), key
+
+
+@pytest.mark.parametrize("trains", [
+    ({"kind": "freight", "wagons": 2}, {"kind": "freight", "wagons": 1}),
+    ({"kind": "moving-forces"}, {"kind": "hslm", "name": "A3"}),
+])
+def test_each_run_on_a_shared_modal_model_has_its_own_static_deflection(trains):
+    from bridgetrain.static_deflection import static_midspan_deflection
+
+    for train in trains:       # the second run reuses the first one's modal model
+        case = bt.Case.from_dict({"bridge": {"model": "modal"}, "train": train, "motion": {"speed": "80 km/h"},
+                                  "solver": {"end_time": 0.3}})
+        r = bt.run(case)
+        assert r.ok, r.message
+        assert r.summary["static_deflection"] == pytest.approx(static_midspan_deflection(case), rel=1e-12), train
+        assert r.summary["daf"] == pytest.approx(r.summary["max_deflection"] / static_midspan_deflection(case), rel=1e-12)

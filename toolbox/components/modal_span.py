@@ -312,7 +312,7 @@ class ModalSpan(Component):
         qdd = system.history(self.s_q["Coordinates_tt"])[1]
         f = self.loads_at(t)
         u, v, a = segment_solution(self.model, q, qd, qdd, f)
-        ds, self._summary = span_outputs(self.model, t, u, v, a, f, earlier)
+        ds, self._summary = span_outputs(self.model, self.case, t, u, v, a, f, earlier)
         return ds
 
     def summary(self, ds) -> dict:

@@ -6,11 +6,16 @@ rebuilds when contact markers move to the next segment, and the rest); then the 
 EN deck acceleration, max wheel unloading dQ/Q and max deflection at the default step against
 half of it (goal: within 2 %), with the wall-time ratio of the two in the same run.
 
+With --breakdown: R1 linear and nonlinear at the default step with Exudyn's CPU-time
+statistics, each part as a multiple of real time (wall of the part / simulated time): the floor
+the solver sets without any per-step Python and any output (its residual, linear solves, mass
+matrix...) against goal 1's 0.6x / 1.0x.
+
 With --modal: the same runs on the modal span (bridge.model = "modal", its default modes; the
 sliding bearings' friction off in both, the modal span's bearings being linear) against the
 segment span, wall times and the differences of the summary values (goal 2: within 1 %).
 
-Run:  python bench/bench_r1.py [--quick] [--modal] [--step S]
+Run:  python bench/bench_r1.py [--quick] [--modal] [--breakdown] [--step S]
       (--quick: linear only, 2 s simulated, no step study; --step: the default step to study)
 """
 from __future__ import annotations
@@ -101,10 +106,65 @@ def modal(quick: bool) -> None:
               + f"; wall ratio modal/segments {mod['wall'] / seg['wall']:.2f}", flush=True)
 
 
+def timed_parts(nonlinear: bool, end_time: float = 0.0) -> tuple[float, float, dict]:
+    """(wall [s], simulated [s], {Exudyn timer: share of its total}) of one R1 run with Exudyn's
+    CPU-time statistics on (printed by the solver, kept in the system's messages)."""
+    import re
+
+    import bridgetrain.system as system_layer
+    plain = system_layer.dynamic_settings
+
+    def with_timers(*args, **kwargs):
+        s = plain(*args, **kwargs)
+        s.show.computationTime = True
+        s.timeIntegration.verboseMode = 1
+        return s
+    system_layer.dynamic_settings = with_timers
+    raw = {"train": {"kind": "freight", "wagons": 10, "wagon": "12-132-loaded"}, "motion": {"speed": "80 km/h"},
+           "solver": {"end_time": end_time}}
+    if nonlinear:
+        raw["nonlinear"] = dict(NONLINEAR)
+    try:
+        case = bt.Case.from_dict(raw)
+        sim = Simulation(case)
+        result = Result(name="r1", config_toml=case.toml, speed=case.speed)
+        sim.run(result)
+    finally:
+        system_layer.dynamic_settings = plain
+    lines = sim.system.messages
+    last = max(i for i, m in enumerate(lines) if m.startswith("CPU-time statistics"))   # the main run's table
+    parts = {}
+    for m in lines[last:]:
+        hit = re.match(r"^(?:__)?(\w[\w/ ]*?)\s*=\s*([0-9.eE+-]+)%$", m)
+        if hit and not m.startswith("__"):
+            parts[hit.group(1).strip()] = float(hit.group(2)) / 100.0
+        hit = re.match(r"^total time\s*=\s*([0-9.]+) seconds", m)
+        if hit:
+            parts["total"] = float(hit.group(1))
+    return result.solver_stats["solve_time"], float(result["time"][-1]), parts
+
+
+def breakdown(quick: bool) -> None:
+    """Each part of Exudyn's solve as a multiple of real time; the solver's own floor."""
+    variants = {"linear": False} if quick else {"linear": False, "nonlinear": True}
+    for name, nonlinear in variants.items():
+        wall, simulated, parts = timed_parts(nonlinear, 2.0 if quick else 0.0)
+        total = parts.pop("total")
+        shown = sorted(((k, v) for k, v in parts.items() if v >= 0.005), key=lambda kv: -kv[1])
+        print(f"{name}: solve {wall:.1f} s for {simulated:.2f} s simulated = {wall / simulated:.2f} x real time; "
+              + ", ".join(f"{k} {v * total / simulated:.2f} x" for k, v in shown), flush=True)
+        floor = 1.0 - parts.get("Python", 0.0) - parts.get("writeSolution", 0.0)
+        print(f"  without per-step Python and outputs: {floor * total / simulated:.2f} x real time "
+              f"(residual alone {parts.get('ODE2RHS', 0.0) * total / simulated:.2f} x)", flush=True)
+
+
 def main() -> None:
     quick = "--quick" in sys.argv
     if "--modal" in sys.argv:
         modal(quick)
+        return
+    if "--breakdown" in sys.argv:
+        breakdown(quick)
         return
     step = float(sys.argv[sys.argv.index("--step") + 1]) if "--step" in sys.argv else None
     variants = {"linear": False} if quick else {"linear": False, "nonlinear": True}

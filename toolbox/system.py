@@ -24,6 +24,7 @@ import exudyn.itemInterface as ei
 import numpy as np
 
 from bridgetrain.errors import SolverError
+from bridgetrain.state_outputs import RecordedSensors
 
 _OVT = exu.OutputVariableType
 VERSION = exu.__version__
@@ -112,11 +113,18 @@ class System:
         self._interrupted = False
         self._indices: dict = {}        # cached coordinate indices of contacts and constraints (after assemble)
         self.messages: list[str] = []   # what Exudyn printed while solving (kept, never shown)
+        self._recorded = RecordedSensors()   # node and spring-damper sensors served from the recorded state
+        self._time_sensor = None        # the Exudyn sensor whose times the recorded sensors share
+        self._last_written = None       # Exudyn's time of its last sensor write, as last seen
+        self._pre_step = None           # the function given to set_pre_step
+        self._pre_step_installed = False
 
     # --- building --------------------------------------------------------------------
     def add_ground(self) -> int:
         """The ground body (global frame); returns its object index."""
-        return self.mbs.AddObject(ei.ObjectGround())
+        ground = self.mbs.AddObject(ei.ObjectGround())
+        self._recorded.body_node[int(ground)] = None
+        return ground
 
     def add_ground_coordinate(self) -> int:
         """A fixed scalar coordinate (ground node) to attach coordinate connectors to; returns its marker."""
@@ -131,11 +139,16 @@ class System:
         node = self.mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[*_floats(position), 0, 0, 0]))
         extra = {} if center_of_mass is None else {"centerOfMass": _floats(center_of_mass)}
         body = self.mbs.AddObject(ei.ObjectRigidBody(nodeNumber=node, mass=float(mass), inertia=_floats(inertia), **extra))
+        self._recorded.nodes[int(node)] = ("rxyz", tuple(_floats(position)), (0.0, 0.0, 0.0))
+        self._recorded.body_node[int(body)] = int(node)
         return node, body
 
     def add_frame(self, body: int, local) -> int:
         """A body-fixed frame (position and orientation) at ``local`` [m] in body axes; its marker."""
-        return self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=int(body), localPosition=_floats(local)))
+        marker = self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=int(body), localPosition=_floats(local)))
+        if int(body) in self._recorded.body_node:
+            self._recorded.frames[int(marker)] = (int(body), tuple(_floats(local)))
+        return marker
 
     def add_point(self, body: int, local) -> int:
         """A body point (position only) at ``local`` [m] in body axes; its marker."""
@@ -155,12 +168,21 @@ class System:
         return self.mbs.AddLoad(ei.LoadTorqueVector(markerNumber=int(marker), loadVector=_floats(vector),
                                                     bodyFixed=bool(body_fixed)))
 
-    def add_spring_damper(self, frame0: int, frame1: int, stiffness, damping) -> int:
+    def add_spring_damper(self, frame0: int, frame1: int, stiffness, damping, fixed: bool = True) -> int:
         """A 6-DOF linear spring-damper between two frames: force and moment = K (u, phi) + D rates,
-        K and D (6, 6) in frame-0 axes [N/m, N m/rad, ...]; its object."""
-        return self.mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
+        K and D (6, 6) in frame-0 axes [N/m, N m/rad, ...]; its object. ``fixed``: its matrices
+        and frames stay as they are during the dynamic run (then its force and torque sensors
+        are computed from the recorded state, toolbox/state_outputs.py); False for one rewritten
+        during the run (e.g. a creep connector on a moving rail point)."""
+        obj = self.mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
             markerNumbers=[int(frame0), int(frame1)], stiffness=np.asarray(stiffness, dtype=float),
             damping=np.asarray(damping, dtype=float)))
+        rec = self._recorded
+        if fixed and int(frame0) in rec.frames and int(frame1) in rec.frames:
+            rec.springs[int(obj)] = (int(frame0), int(frame1))
+            for f in (int(frame0), int(frame1)):
+                rec.frame_springs.setdefault(f, set()).add(int(obj))
+        return obj
 
     def add_joint(self, frame0: int, frame1: int, constrained) -> int:
         """A rigid joint holding the translations (first three) and rotations (last three) flagged
@@ -232,6 +254,7 @@ class System:
         obj = self.mbs.AddObject(ei.ObjectGenericODE2(
             nodeNumbers=[node], massMatrix=np.eye(m), stiffnessMatrix=np.diag(omega ** 2),
             dampingMatrix=np.diag(2.0 * zeta * omega), forceVector=[0.0] * m))
+        self._recorded.nodes[int(node)] = ("generic", m)
         return node, obj, self.mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=node))
 
     def add_node_coordinates(self, node: int) -> int:
@@ -270,6 +293,7 @@ class System:
 
     def set_active(self, obj: int, active: bool) -> None:
         """Switch a connector or joint on or off."""
+        self._recorded.changed(obj=obj)
         self.mbs.SetObjectParameter(int(obj), "activeConnector", bool(active))
 
     def set_offset(self, obj: int, offset: float) -> None:
@@ -284,10 +308,12 @@ class System:
 
     def set_stiffness(self, obj: int, stiffness) -> None:
         """New stiffness (6, 6) of a spring-damper."""
+        self._recorded.changed(obj=obj)
         self.mbs.SetObjectParameter(int(obj), "stiffness", np.asarray(stiffness, dtype=float))
 
     def set_damping(self, obj: int, damping) -> None:
         """New damping (6, 6) of a spring-damper."""
+        self._recorded.changed(obj=obj)
         self.mbs.SetObjectParameter(int(obj), "damping", np.asarray(damping, dtype=float))
 
     def set_contact_stiffness(self, contact: UnilateralContact, stiffness: float) -> None:
@@ -301,17 +327,22 @@ class System:
     def move_point(self, marker: int, local, which: int = 0) -> None:
         """Move a frame marker's point (``which`` None) or a relative marker's point ``which``
         (0 or 1) to ``local`` [m] in its body's axes."""
+        self._recorded.changed(marker=marker)
         self.mbs.SetMarkerParameter(marker, _POSITION[which], _floats(local))
 
     def move_points(self, markers, local: np.ndarray, which: int | None = 0) -> None:
         """``move_point`` for many markers at once: ``local`` (n, 3) [m], one row per marker."""
         set_parameter, name = self.mbs.SetMarkerParameter, _POSITION[which]
+        if self._recorded.frame_springs:
+            for marker in markers:
+                self._recorded.changed(marker=marker)
         for marker, row in zip(markers, np.asarray(local, dtype=float).tolist()):
             set_parameter(marker, name, row)
 
     def retarget(self, marker: int, body0: int, body1: int | None = None) -> None:
         """Put a frame marker on ``body0`` or a relative marker between ``body0`` and ``body1``;
         the system's index lists are rebuilt at the end of the step (``finish_step``)."""
+        self._recorded.changed(marker=marker)
         if body1 is None:
             self.mbs.SetMarkerParameter(int(marker), "bodyNumber", int(body0))
         else:
@@ -439,39 +470,93 @@ class System:
             storeInternal=True, writeToFile=False))
 
     def node_sensor(self, node: int, variable: str) -> int:
-        """In-memory sensor of a node quantity (Displacement, Rotation, Velocity, ...)."""
+        """In-memory sensor of a node quantity (Displacement, Rotation, Velocity, ...); of a
+        rigid-body or modal node served from the recorded state (a handle < 0)."""
+        handle = self._recorded.node_sensor(node, variable)
+        if handle is not None:
+            return handle
         return self.mbs.AddSensor(ei.SensorNode(
             nodeNumber=int(node), outputVariableType=_VAR[variable], storeInternal=True, writeToFile=False))
 
     def object_sensor(self, obj: int, variable: str) -> int:
-        """In-memory sensor of an object output (e.g. a connector's Force)."""
+        """In-memory sensor of an object output (e.g. a connector's Force); a fixed
+        spring-damper's ForceLocal and TorqueLocal are served from the recorded state."""
+        handle = self._recorded.spring_sensor(obj, variable)
+        if handle is not None:
+            return handle
         return self.mbs.AddSensor(ei.SensorObject(
             objectNumber=int(obj), outputVariableType=_VAR[variable], storeInternal=True, writeToFile=False))
 
     def history(self, sensor: int) -> tuple[np.ndarray, np.ndarray]:
-        """(time (n,), values (n, k)) stored by an in-memory sensor."""
+        """(time (n,), values (n, k)) stored by an in-memory sensor (or computed from the
+        recorded state, at the output times of the Exudyn sensor kept for them)."""
+        if type(sensor) is int and sensor < 0:     # recorded (Exudyn's are SensorIndex)
+            t = self.history(self._time_sensor)[0]
+            values = self._recorded.history(sensor, self._spring_matrices)
+            if values.shape[0] != t.size:
+                raise RuntimeError(f"recorded state has {values.shape[0]} output times, the sensors {t.size}")
+            return t, values
         data = np.asarray(self.mbs.GetSensorStoredData(sensor))
         return data[:, 0], data[:, 1:]
 
     def sensor_value(self, sensor: int) -> np.ndarray:
         """Current value of a sensor (e.g. at the static equilibrium)."""
+        if type(sensor) is int and sensor < 0:     # recorded (Exudyn's are SensorIndex)
+            sd = self.mbs.systemData
+            q, v, a = (np.asarray(f())[None, :] for f in (sd.GetODE2Coordinates, sd.GetODE2Coordinates_t,
+                                                        sd.GetODE2Coordinates_tt))
+            return self._recorded.values(sensor, q, v, a, self._spring_matrices)[0]
         return np.asarray(self.mbs.GetSensorValues(sensor), dtype=float)
+
+    def _spring_matrices(self, obj: int):
+        """(stiffness, damping, offset) of a spring-damper as Exudyn has them now."""
+        k, c = self.connector_matrices(obj)
+        return k, c, np.asarray(self.mbs.GetObjectParameter(int(obj), "offset"), dtype=float)
+
+    def _record_if_written(self) -> None:
+        """Record the state if Exudyn wrote its sensors at the end of the last step (its time
+        of the last write moved; always at the first call of a solve: the initial state)."""
+        if not self._recorded.recording:
+            return
+        solver = self._dynamic_solver()
+        written = solver.output.lastSensorsWritten if solver is not None else None
+        if written is None or written != self._last_written:
+            sd = self.mbs.systemData
+            self._recorded.record(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt())
+            self._last_written = written
 
     # --- solving ---------------------------------------------------------------------
     def assemble(self) -> None:
+        rec = self._recorded
+        if rec.sensors and self._time_sensor is None:   # the output times of the recorded sensors
+            node = next(iter(rec.nodes))
+            self._time_sensor = self.mbs.AddSensor(ei.SensorNode(
+                nodeNumber=node, outputVariableType=_VAR["Coordinates"], storeInternal=True, writeToFile=False))
         self.mbs.Assemble()
+        rec.index = {n: int(self.mbs.GetNodeODE2Index(n)) for n in rec.nodes}
 
     def set_pre_step(self, function) -> None:
         """Call ``function(t)`` at the start of every step (t = end-of-step time [s])."""
+        self._pre_step = function
+        self._install_pre_step()
+
+    def _install_pre_step(self) -> None:
+        """Exudyn's pre-step function: Ctrl-C, the record of the state written at the last
+        step (recorded sensors), then the function given to set_pre_step, if any."""
         from bridgetrain import interrupt
+
+        function = self._pre_step
 
         def pre_step(_mbs, t):
             if interrupt.stop_now():      # Ctrl-C: stop at this step (solve_dynamic raises KeyboardInterrupt)
                 self._interrupted = True
                 return False
-            function(t)
+            self._record_if_written()
+            if function is not None:
+                function(t)
             return True
         self.mbs.SetPreStepUserFunction(pre_step)
+        self._pre_step_installed = True
 
     def close(self) -> None:
         """Release Exudyn's system and what it stored (sensor histories...). Needed: the pre-step
@@ -480,6 +565,7 @@ class System:
         a study worker at 7 GB after 21 R1 runs). The system is unusable afterwards."""
         self.mbs.SetPreStepUserFunction(0)
         self._container.Reset()
+        self._recorded = RecordedSensors()     # the recorded state goes with the system
 
     def solve_static(self) -> None:
         """Static equilibrium under the current loads, written to the initial values.
@@ -509,6 +595,10 @@ class System:
         settings = dynamic_settings(end_time, time_step, spectral_radius, output_step, discontinuous_iterations,
                                     discontinuous_tolerance)
         printed: list[str] = []
+        if self._recorded.sensors and not self._pre_step_installed:   # the record needs a pre-step call
+            self._install_pre_step()
+        self._recorded.start()
+        self._last_written = None
         try:
             with _captured_output() as printed:
                 ok = self.mbs.SolveDynamic(settings)
@@ -518,6 +608,8 @@ class System:
             raise SolverError(f"dynamic solver failed: {exc}", self.time()) from None
         finally:
             self.messages += printed
+            self._record_if_written()     # the last step's write
+            self._recorded.stop()
         if self._interrupted:
             raise KeyboardInterrupt
         if not ok:

@@ -148,7 +148,7 @@ class WheelRailContact(Component):
             K, D = law.creep_matrices(self.case.speed)
             rail = system.add_frame(*self.rail_anchor(i, [pos[i, 0], pos[i, 1], self.zr]))
             wheel = system.add_frame(veh.bodies[i], [0.0, 0.0, -law.wheel_radius])
-            self.wheelsets.append(Wheelset(i, system.add_spring_damper(rail, wheel, K, D), rail, law))
+            self.wheelsets.append(Wheelset(i, system.add_spring_damper(rail, wheel, K, D, fixed=False), rail, law))
         self.creep_body = np.full(len(self.wheelsets), self.ground, dtype=int)
         self.unilateral = [w.contact for w in self.wheels]     # their contacts (System.contact_gaps)
         self.creep_connectors = [ws.connector for ws in self.wheelsets]

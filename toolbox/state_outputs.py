@@ -189,13 +189,14 @@ class RecordedSensors:
         self.recording = False
 
     def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(q, q_t, q_tt) (n, n_ode2) recorded."""
-        if "state" not in self._cache:
-            if not self.rows:
-                self._cache["state"] = (np.zeros((0, 0)),) * 3
-            else:
-                self._cache["state"] = tuple(np.array([r[j] for r in self.rows]) for j in range(3))
-        return self._cache["state"]
+        """(q, q_t, q_tt) (n, n_ode2) recorded; after the solve stacked once (the rows are then
+        dropped: one copy of the record in memory)."""
+        if "state" in self._cache:
+            return self._cache["state"]
+        stacked = tuple(np.array([r[j] for r in self.rows]) for j in range(3)) if self.rows else (np.zeros((0, 0)),) * 3
+        if not self.recording:
+            self._cache["state"], self.rows = stacked, []
+        return stacked
 
     # --- values ---------------------------------------------------------------------
     def values(self, handle: int, q, v, a, matrices) -> np.ndarray:

@@ -178,6 +178,11 @@ class RecordedSensors:
         if obj is not None and self.recording and int(obj) in self.springs:
             raise RuntimeError(f"fixed spring-damper {obj} changed during the run (build it with fixed=False)")
 
+    def moved(self, markers) -> None:
+        """``changed`` for many frames at once (one set test: it runs every step)."""
+        if self.frame_springs and not self.frame_springs.keys().isdisjoint(map(int, markers)):
+            raise RuntimeError("a frame of a fixed spring-damper moved (build it with fixed=False)")
+
     # --- recording ------------------------------------------------------------------
     def start(self) -> None:
         self.rows, self.recording, self._cache = [], True, {}

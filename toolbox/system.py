@@ -333,9 +333,7 @@ class System:
     def move_points(self, markers, local: np.ndarray, which: int | None = 0) -> None:
         """``move_point`` for many markers at once: ``local`` (n, 3) [m], one row per marker."""
         set_parameter, name = self.mbs.SetMarkerParameter, _POSITION[which]
-        if self._recorded.frame_springs:
-            for marker in markers:
-                self._recorded.changed(marker=marker)
+        self._recorded.moved(markers)
         for marker, row in zip(markers, np.asarray(local, dtype=float).tolist()):
             set_parameter(marker, name, row)
 

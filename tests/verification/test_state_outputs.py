@@ -135,3 +135,16 @@ def test_large_rotations_of_a_tumbling_body():
         assert np.array_equal(t, t_exudyn)
         assert np.abs(recorded - exudyn).max() <= 1e-9 * np.abs(exudyn).max()
     s.close()
+
+
+def test_moving_many_frames_of_a_fixed_spring_damper_is_refused():
+    s = system_layer.System()
+    ground = s.add_ground()
+    _, body = s.add_rigid_body([0.0, 0.0, 1.0], 100.0, [1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+    free = s.add_frame(body, [0.5, 0.0, 0.0])
+    fixed = s.add_frame(body, [0.0, 0.0, 0.0])
+    s.add_spring_damper(s.add_frame(ground, [0.0, 0.0, 1.0]), fixed, np.eye(6) * 1e5, np.eye(6) * 1e2)
+    s.move_points([free], np.array([[0.4, 0.0, 0.0]]), None)          # not a spring-damper's frame: fine
+    with pytest.raises(RuntimeError, match="fixed spring-damper"):
+        s.move_points([free, fixed], np.array([[0.4, 0.0, 0.0], [0.1, 0.0, 0.0]]), None)
+    s.close()

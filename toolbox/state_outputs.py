@@ -55,6 +55,11 @@ def g_matrix_rate(theta: np.ndarray, theta_t: np.ndarray) -> np.ndarray:
     return g
 
 
+def angular_velocity(theta: np.ndarray, theta_t: np.ndarray) -> np.ndarray:
+    """(n, 3) global angular velocity G(theta) theta_t [rad/s] of Tait-Bryan xyz angles (n, 3)."""
+    return np.einsum("nij,nj->ni", g_matrix(theta), theta_t)
+
+
 def rotxyz(r: np.ndarray) -> np.ndarray:
     """(..., 3) Tait-Bryan xyz angles [rad] of rotation matrices (..., 3, 3), Exudyn's
     RotationMatrix2RotXYZ (at the singularity cos(theta_1) = 0: theta_0 = 0)."""
@@ -82,11 +87,10 @@ def node_output(variable: str, q, v, a, index: int, reference_position, referenc
     theta = q[:, i + 3:i + 6] + np.asarray(reference_rotation, dtype=float)
     if variable == "Rotation":
         return theta
-    g = g_matrix(theta)
     if variable == "AngularVelocity":
-        return np.einsum("nij,nj->ni", g, v[:, i + 3:i + 6])
+        return angular_velocity(theta, v[:, i + 3:i + 6])
     if variable == "AngularAcceleration":
-        return np.einsum("nij,nj->ni", g, a[:, i + 3:i + 6]) + \
+        return angular_velocity(theta, a[:, i + 3:i + 6]) + \
             np.einsum("nij,nj->ni", g_matrix_rate(theta, v[:, i + 3:i + 6]), v[:, i + 3:i + 6])
     raise KeyError(variable)
 
@@ -101,7 +105,7 @@ def node_pose(q, v, index: int, reference_rotation) -> tuple[np.ndarray, np.ndar
     start at ``index``."""
     i = int(index)
     theta = q[:, i + 3:i + 6] + np.asarray(reference_rotation, dtype=float)
-    return rotation_xyz(theta), np.einsum("nij,nj->ni", g_matrix(theta), v[:, i + 3:i + 6])
+    return rotation_xyz(theta), angular_velocity(theta, v[:, i + 3:i + 6])
 
 
 def frame_kinematics(q, v, index, reference_position, local, pose=None):

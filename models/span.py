@@ -89,7 +89,7 @@ class SpanParameters:
     """Span data, SI units: length [m] (the whole girder: sum of ``spans`` if given),
     mass_per_length [kg/m], torsional_inertia [kg m2/m], EI_vertical, EI_lateral, GJ [N m2],
     EA, GA_shear [N] (0 = rigid), damping_ratio [-], damping_upper_frequency [Hz] (0 =
-    automatic), bearing_spacing, bearing_height [m], bearing stiffnesses [N/m] (0 = rigid),
+    automatic), bearing_spacing, bearing_height [m], bearing and pier stiffnesses [N/m] (0 = rigid),
     track_eccentricity [m]; ``sections`` (Section, ...), ``spans`` (m, ...; empty = one span of
     ``length``), ``continuous`` (one girder over the intermediate bearings, else simply
     supported spans in a row)."""
@@ -110,6 +110,8 @@ class SpanParameters:
     bearing_stiffness_vertical: float = 0.0
     bearing_stiffness_lateral: float = 0.0
     bearing_stiffness_longitudinal: float = 0.0
+    pier_stiffness: float = 0.0
+    sliding_bearing_stiffness: float = 2.0e9
     track_eccentricity: float = 0.0
     preset: str = ""
     sections: tuple = ()

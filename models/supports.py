@@ -13,7 +13,10 @@ vertical pair and a lateral guide on every line and its longitudinal fixed point
 simply supported spans in a row have the layout above per girder, named by line and girder
 where two girders meet (``B1_left`` the end of girder 1, ``B2_left`` the start of girder 2).
 
-b = bridge.bearing_spacing, h = bridge.bearing_height. Each restrained axis is either rigid (an
+b = bridge.bearing_spacing, h = bridge.bearing_height. The longitudinal fixed point is elastic
+with bridge.bearing_stiffness_longitudinal in series with its line's bridge.pier_stiffness (the
+substructure); a sliding bearing while its friction sticks with sticking_stiffness. Each
+restrained axis is either rigid (an
 algebraic constraint, ObjectJointGeneric) or elastic with stiffness k [N/m]
 (ObjectConnectorCartesianSpringDamper). The reaction is the force the bearing exerts on the
 span, global axes [N]; its dead-load part is reported separately. Vertical bearings of a line
@@ -43,9 +46,26 @@ class Bearing:
     sliding: bool = False
 
 
+def in_series(*stiffnesses: float) -> float:
+    """Stiffness [N/m] of springs in series, 0 meaning rigid: 1 / sum(1 / k) over the elastic
+    ones; 0 (rigid) if none is elastic."""
+    elastic = [float(k) for k in stiffnesses if k > 0]
+    return 1.0 / sum(1.0 / k for k in elastic) if elastic else 0.0
+
+
+def sticking_stiffness(p, sliding_on_line: int) -> float:
+    """Longitudinal stiffness [N/m] of one sliding bearing while its friction sticks: its own
+    (``sliding_bearing_stiffness``, the PTFE sheet in shear) in series with its share of its
+    line's substructure (``pier_stiffness`` / the line's sliding bearings; exact for bearings
+    of a line that stick together)."""
+    pier = p.pier_stiffness / max(sliding_on_line, 1) if p.pier_stiffness > 0 else 0.0
+    return in_series(p.sliding_bearing_stiffness, pier)
+
+
 def _line(name: str, point: int, x: float, p, fixed: bool) -> list[Bearing]:
     b, h = p.bearing_spacing, p.bearing_height
-    kv, kl, kx = p.bearing_stiffness_vertical, p.bearing_stiffness_lateral, p.bearing_stiffness_longitudinal
+    kv, kl = p.bearing_stiffness_vertical, p.bearing_stiffness_lateral
+    kx = in_series(p.bearing_stiffness_longitudinal, p.pier_stiffness)   # the fixed point on its substructure
     return [Bearing(f"{name}_left", point, x, +b / 2, -h, (FREE, FREE, kv), not fixed),
             Bearing(f"{name}_right", point, x, -b / 2, -h, (FREE, FREE, kv), not fixed),
             Bearing(f"{name}_guide", point, x, 0.0, -h, (kx if fixed else FREE, kl, FREE))]

@@ -12,8 +12,9 @@ per loaded bearer at half spacing b.
 mu: ``[nonlinear] side_bearer_mu`` of the wagon file, default 0.25 (status E: dry steel plates,
 taken inside the range 0.10-0.35 given for the centre plate's dry steel contact in
 shared/reference/params_gondola_12-132_bogie_18-100.yaml, mu_centre_plate, status L); sticking
-stiffness ``side_bearer_sticking_stiffness``, default 2e7 N/m (E: bristle stiffness well above
-the side bearer's connection compliance in x, far below the stops').
+stiffness ``side_bearer_sticking_stiffness``, default 7.5e8 N/m (D: the stuck plate contact,
+Mindlin's 8 a G* over 0.01 m2 (E), in series with its bracket in shear G A_s / L, 0.002 m2 over
+0.2 m (E); nonlinear/contact_compliance.py).
 """
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ from bridgetrain.nonlinear.families import ConnectionSite, element_family
 from bridgetrain.nonlinear.friction_rules import friction_rule
 
 DEFAULT_MU = 0.25                 # -, E (see the module docstring)
-DEFAULT_STICKING_STIFFNESS = 2e7  # N/m, E
+DEFAULT_STICKING_STIFFNESS = 7.5e8  # N/m, D: as the 12-132 wagon files (plate contact and bracket, nonlinear/contact_compliance.py)
 
 
 @friction_rule("side_bearer", arrays=True)

@@ -6,7 +6,8 @@ A study is a ``Study``: its name, ``plan(case, options) -> (parameters, [RunSpec
 /study/, declared in the output catalogue), optionally ``refine(case, parameters, summary) ->
 [RunSpec]`` (more runs chosen from the runs so far: the runner calls it in rounds, each round's
 runs stored before the next, until it returns none; the speed studies refine their local peaks
-with it, toolbox/sweep.py ``refine_speeds``, when ``parameters["refine"]``), the options it
+with it, toolbox/sweep.py ``refine_speeds``, the irregularity study adds track realisations
+with it, ``--realisations auto``; when ``parameters["refine"]``), the options it
 takes (each one generates a ``bridgetrain study`` flag; a flag the study does not take is
 refused), the per-run metric that picks the run the report shows in detail, its report
 figures, and the EN reference force its longitudinal bearing forces are compared with. The built-in studies register themselves here;
@@ -28,7 +29,7 @@ class StudyOption:
     """One option of a study: its key in ``options`` and flag ``--key`` (dashes for
     underscores), how the flag's text is read ("speeds": START:STOP:STEP in km/h -> m/s;
     "floats": comma-separated numbers in the unit; "float"/"int": one number / whole number;
-    "kmh": one speed in km/h -> m/s;
+    "kmh": one speed in km/h -> m/s; "count": a whole number or ``auto`` (the study chooses it);
     "names": comma-separated words; "flag": on/off, the flags ``--key`` and ``--no-key``), the unit
     and a help line."""
 
@@ -43,6 +44,8 @@ class StudyOption:
 
     def parse(self, text: str):
         """The option value of a flag's text (ConfigError naming the flag)."""
+        import math
+
         from bridgetrain.errors import ConfigError
         from bridgetrain.units import finite_floats
 
@@ -61,6 +64,17 @@ class StudyOption:
             if len(values) != 1:
                 raise ConfigError(self.flag, text, "one speed in km/h")
             return values[0] / 3.6
+        if self.kind == "count":
+            word = str(text).strip().lower()
+            if word == "auto":
+                return "auto"
+            try:
+                value = float(word)
+            except ValueError:
+                raise ConfigError(self.flag, text, "a whole number or auto") from None
+            if not math.isfinite(value) or value != int(value):
+                raise ConfigError(self.flag, text, "a whole number or auto")
+            return int(value)
         if self.kind == "int":
             values = finite_floats(text, self.flag)
             if len(values) != 1 or values[0] != int(values[0]):
@@ -188,7 +202,9 @@ def run(name: str, case, path, options: dict | None = None, workers=None, schedu
             raise ConfigError(f"option {key}", options[key], f"an option of study {name!r} (it takes: {taken})")
     from bridgetrain.study_store import check_histories
     histories = check_histories(histories or study.histories)     # before planning: nothing runs
-    parameters, specs = study.plan(case, options)
+    from bridgetrain.inputs import using_case
+    with using_case(case):      # a plan that reads the case's input files reads its data of them
+        parameters, specs = study.plan(case, options)
     if histories != "all":     # part of the study's fingerprint: a file is resumed with the same choice
         parameters = {**parameters, "histories": histories}
     post = None if study.post is None else (lambda summary: study.post(case, parameters, summary))

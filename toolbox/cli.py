@@ -64,7 +64,7 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument("--scheduler", default=None, metavar="ADDRESS", help="dask.distributed scheduler (optional extra)")
     sp.add_argument("--histories", default=None, choices=("all", "governing"),
                     help="time histories kept: of every run, or of the governing runs only (for every metric the "
-                         "run with its largest value); default all, governing for hslm")
+                         "run with its largest value); default all, governing for hslm and irregularity")
     sp = sub.add_parser("report", help="design-report PDF (and PNGs) of a results or study file")
     sp.add_argument("file", help="results or study file (.h5)")
     sp.add_argument("-o", "--output", default=None, help="report PDF (default: FILE with .pdf)")
@@ -112,9 +112,10 @@ def _cmd_check(args) -> int:
 def _case(args):
     from bridgetrain.case import Case
     if getattr(args, "from_file", None):
-        from bridgetrain.config import merge, parse_toml_text, read_toml
+        from bridgetrain.config import read_toml
         import h5py
 
+        from bridgetrain import inputs
         from bridgetrain.hdf5io import damaged_file_guard, open_results
         path, run = args.from_file
         with damaged_file_guard(path), open_results(path) as f:
@@ -122,10 +123,10 @@ def _case(args):
             if "/" in run or run not in runs or not isinstance(runs[run], h5py.Group):
                 raise ConfigError("--from", f"{path} {run}", "a run of the file: " + ", ".join(list(runs)[:20]))
             text = runs[run]["config"][()]
-            raw = parse_toml_text(text.decode() if isinstance(text, bytes) else str(text), f"{path}:{run}")
-        if args.config:
-            raw = merge(raw, read_toml(args.config))
-        return Case.from_dict(raw).with_changes(_overrides(args.set)) if args.set else Case.from_dict(raw)
+            stored = inputs.stored(runs[run], f"{path}:{run}")     # its input files: never read from their paths
+        # CONFIG and --set on top as on the configuration as written: derived keys follow (Case.from_stored)
+        return Case.from_stored(text.decode() if isinstance(text, bytes) else str(text), stored, f"{path}:{run}",
+                                read_toml(args.config) if args.config else None, _overrides(args.set))
     return Case.from_toml(args.config, args.set)
 
 
@@ -144,12 +145,12 @@ def _output(args, default_stem: str):
     return check_writable(args.output or f"{stem}.h5")
 
 
-def _run_output(args, default_stem: str):
-    """The output of ``run``: writable, and an existing file only if it is a results file."""
-    from bridgetrain.hdf5io import check_replaceable
-    out = _output(args, default_stem)
-    check_replaceable(out)
-    return out
+def _run_output(args, out):
+    """The output of ``run`` (writable, an existing file only if it is a results file: _output),
+    taken (its lock): not the file ``--from`` reads, and a results file of one run
+    (hdf5io.check_run_target)."""
+    from bridgetrain.hdf5io import check_run_target
+    check_run_target(out, source=args.from_file[0] if getattr(args, "from_file", None) else None)
 
 
 def _cmd_run(args) -> int:
@@ -157,19 +158,22 @@ def _cmd_run(args) -> int:
     from bridgetrain.simulation import run
 
     case = _case(args)
-    out = _run_output(args, "bridgetrain-default")
-    progress, close = (None, None)
-    if not args.quiet:
-        from bridgetrain.progress import time_bar
-        progress, close = time_bar(case.end_time())
+    out = _output(args, "bridgetrain-default")
     from bridgetrain import interrupt
-    try:
-        with interrupt.deferred():        # Ctrl-C stops the run at its next step: nothing is written
-            result = run(case, name="run", progress=progress)
-    finally:
-        if close:
-            close()
-    write_results(out, [result], case.toml)
+    from bridgetrain.output_lock import OutputLock
+    with OutputLock(out, "run"):          # one writer per file: a study or run writing it refuses this one
+        _run_output(args, out)
+        progress, close = (None, None)
+        if not args.quiet:
+            from bridgetrain.progress import time_bar
+            progress, close = time_bar(case.end_time())
+        try:
+            with interrupt.deferred():        # Ctrl-C stops the run at its next step: nothing is written
+                result = run(case, name="run", progress=progress)
+        finally:
+            if close:
+                close()
+        write_results(out, [result], case.toml)
     if result.ok:
         s = result.summary
         log.info("%s: max deflection %.3f mm, max acceleration %.3f m/s2, wall time %.1f s -> %s",

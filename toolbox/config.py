@@ -61,6 +61,15 @@ def _k(*args, **kw) -> Key:
     return Key(*args, **kw)
 
 
+# Physical compliances of the bearings (issue 25): the substructure's longitudinal stiffness
+# per bearing line (Gazetas, G. (1991) Formulas and charts for impedances of surface and embedded
+# foundations, J. Geotech. Eng. 117(9) 1363-1381, Table 1, horizontal K_y = 2GL/(2 - nu)
+# (2 + 2.5 chi^0.85), chi = A_b/(4L^2): footing 2L x 2B = 10 m x 6 m (E), G = 50 MPa, nu = 0.3
+# (E: medium-dense sand) -> 1.06e9 N/m; status D) and a sliding bearing's own stiffness while it
+# sticks (PTFE sheet in shear G A / t = 0.17e9 x 0.03 / 2.5e-3 = 2.0e9 N/m; status D from E inputs)
+PIER_STIFFNESS = 1.0e9
+SLIDING_BEARING_STIFFNESS = 2.0e9
+
 # bridge.segments = 0 (automatic): the segment span's SEGMENTS_DEFAULT; on the modal span under
 # moving forces and HSLM trains SEGMENTS_MODAL (default_segments)
 SEGMENTS_DEFAULT = 21
@@ -92,10 +101,20 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("damping_ratio", "float", 0.005, "-", "damping ratio of the first vertical bending mode", 0.0, 0.2),
         _k("damping_upper_frequency", "float", 0.0, "Hz", "second Rayleigh anchor frequency, 0 = max(30 Hz, 9 n0)", 0.0, 1e4),
         _k("bearing_spacing", "float", 2.0, "m", "lateral distance between the left and right bearings", 0.0, 30.0, True),
-        _k("bearing_height", "float", 0.0, "m", "distance of the bearing plane below the span axis", 0.0, 10.0),
+        _k("bearing_height", "float", 0.0, "m", "distance of the bearing plane below the span axis (the presets: their "
+           "section's bearing plane; 0 = on the axis)", 0.0, 10.0),
         _k("bearing_stiffness_vertical", "float", 0.0, "N m-1", "vertical stiffness of each bearing, 0 = rigid", 0.0, 1e14),
         _k("bearing_stiffness_lateral", "float", 0.0, "N m-1", "lateral stiffness of the guides, 0 = rigid", 0.0, 1e14),
-        _k("bearing_stiffness_longitudinal", "float", 0.0, "N m-1", "longitudinal stiffness of the fixed bearing, 0 = rigid", 0.0, 1e14),
+        _k("bearing_stiffness_longitudinal", "float", 0.0, "N m-1", "longitudinal stiffness of the fixed bearing, 0 = rigid "
+           "(in series with pier_stiffness)", 0.0, 1e14),
+        _k("pier_stiffness", "float", PIER_STIFFNESS, "N m-1", "longitudinal stiffness of the substructure (pier or "
+           "abutment with its foundation) at each bearing line, in series with the line's bearings, 0 = rigid (D: "
+           "Gazetas 1991 horizontal stiffness of a 10 m x 6 m spread footing on medium-dense sand, G = 50 MPa (E): "
+           "1.1e9 N/m)", 0.0, 1e14),
+        _k("sliding_bearing_stiffness", "float", SLIDING_BEARING_STIFFNESS, "N m-1", "horizontal stiffness of one "
+           "sliding bearing while its friction sticks: its PTFE sheet in shear, G A / t (D: G = 0.17 GPa (E: PTFE, "
+           "E = 0.5 GPa, nu = 0.46), A = 0.03 m2 (EN 1337-2 PTFE pressure for a ~1.4 MN bearing), t = 2.5 mm free "
+           "thickness (E))", 1e6, 1e14),
         _k("track_eccentricity", "float", 0.0, "m", "lateral offset of the track centre line from the span axis (y)", -10.0, 10.0),
         _k("rail_height", "float", 1.0, "m", "top of rail above the span axis (multibody trains)", 0.0, 10.0),
         _k("spans", "floats", None, "m", "lengths of several spans in a row (bearing lines at 0, L1, L1 + L2, ...); "
@@ -128,8 +147,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("friction", "bool", False, doc="dry friction: free-end bearings, friction wedges, centre-plate yaw, axle-box crowns"),
         _k("bearing_friction", "float", 0.03, "-", "friction coefficient of the free-end bearings "
            "(E: PTFE sliding bearing ~0.03, roller ~0.005)", 0.0, 1.0),
-        _k("bearing_sticking_stiffness", "float", 1e10, "N m-1", "longitudinal stiffness of a sliding bearing while it "
-           "sticks (bearing, plinth and substructure in series; E: 1e10 = rigid)", 1e6, 1e12),
+        _k("bearing_sticking_stiffness", "float", None, "N m-1", "longitudinal stiffness of a sliding bearing while "
+           "it sticks; default (unset): the physical compliances in series, bridge.sliding_bearing_stiffness and the "
+           "bearing's share of its line's bridge.pier_stiffness (models/supports.py sticking_stiffness)", 1e6, 1e14),
         _k("clearances", "bool", False, doc="gap elements: coupler slack, side-bearer clearance, axle-box pedestal gaps"),
         _k("coupler_slack", "float", 0.020, "m", "total slack per coupled pair (E: 10-50 mm)", 0.0, 0.2),
         _k("wheel_profile", "choice", "cone-1:20", doc="wheel-rail contact law: 1:20 cone (linear), S1002, "
@@ -657,8 +677,7 @@ def _check_profile_files(nl: dict) -> None:
     checked before any run: >= 10 finite points of two columns in a plausible range (|v| <=
     PROFILE_LIMIT mm), a wheel with distinct s and a flange (heights spanning >= FLANGE_SPAN mm),
     a rail with a gauge face reaching GAUGE_DEPTH mm below its top on the gauge side."""
-    import os
-
+    from bridgetrain.inputs import exists, read_with
     from bridgetrain.nonlinear.profiles import read_two_column
 
     for what in ("wheel", "rail"):
@@ -668,10 +687,10 @@ def _check_profile_files(nl: dict) -> None:
             continue
         if not path:
             raise ConfigError(name, path, f"a profile file path when nonlinear.{what}_profile = 'file'")
-        if not os.path.isfile(path):
+        if not exists(path, name):       # the case's data of the file (bridgetrain.inputs)
             raise ConfigError(name, path, "an existing file")
         try:
-            points = read_two_column(path)
+            points = read_with(read_two_column, path, name)
         except (OSError, ValueError) as e:
             raise ConfigError(name, path, f"a readable profile file of two numeric columns ({e})") from None
         if points.shape[0] < 10 or np.unique(points[:, 0]).size != points.shape[0]:
@@ -686,7 +705,7 @@ def _check_profile_files(nl: dict) -> None:
                                   f"this one spans {np.ptp(points[:, 1]) * 1e3:.3g} um)")
         else:
             from bridgetrain.nonlinear.rail_profiles import rail_profile
-            rail = rail_profile("file", nl["rail_inclination"], path)
+            rail = read_with(lambda p: rail_profile("file", nl["rail_inclination"], p), path, name)
             gauge = rail[rail[:, 0] < -20.0]
             if gauge.size == 0 or gauge[:, 1].max() < GAUGE_DEPTH:
                 raise ConfigError(name, path, f"a rail head with a gauge face (points at y < -20 mm reaching "
@@ -696,8 +715,6 @@ def _check_profile_files(nl: dict) -> None:
 def _check_irregularity(cfg: dict) -> None:
     """Irregularities need a vehicle with bodies (they act at the wheel-rail contacts); a file is
     read and checked here; the wavelengths must be [shortest, longest]."""
-    import os
-
     track = cfg["track"]
     name = track["irregularity"]
     if name == "none":
@@ -710,14 +727,42 @@ def _check_irregularity(cfg: dict) -> None:
     if len(w) != 2 or not w[0] < w[1]:
         raise ConfigError("track.irregularity_wavelengths", w, "[shortest, longest] wavelength [m], shortest < longest")
     if name == "file":
+        from bridgetrain.inputs import exists, read_with
         from bridgetrain.models.irregularities import read_file
         path = track["irregularity_file"]
-        if not path or not os.path.isfile(path):
+        if not path or not exists(path, "track.irregularity_file"):     # the case's data (bridgetrain.inputs)
             raise ConfigError("track.irregularity_file", path, "an existing CSV file when track.irregularity = 'file'")
         try:
-            read_file(path)
+            track_file = read_with(read_file, path, "track.irregularity_file")
         except (OSError, ValueError, UnicodeDecodeError) as e:
             raise ConfigError("track.irregularity_file", path, f"a track file: {e}") from None
+        (x0, x1), t_end = wheel_travel(cfg)
+        covered = float(track_file.x[0]), float(track_file.x[-1])
+        if covered[0] > x0 + 1e-6 or covered[1] < x1 - 1e-6:
+            raise ConfigError("track.irregularity_file", path,
+                              f"a track file covering x = {x0:.6g} .. {x1:.6g} m, the rails under the wheels during "
+                              f"the run (the last axle at t = 0 to the first axle at the end, t = {t_end:.6g} s); "
+                              f"the file covers x = {covered[0]:.6g} .. {covered[1]:.6g} m (outside it the track "
+                              "would be smooth)")
+
+
+def wheel_travel(cfg: dict) -> tuple[tuple[float, float], float]:
+    """((x_min, x_max) [m], end time [s]) of a resolved configuration: the track the wheels
+    travel over during the run, from the last axle at t = 0 to the first axle at the end time
+    (for motion.driving = "forces" from the rigid-train estimate of the motion that sizes the run,
+    at its last speed beyond it)."""
+    from bridgetrain.case import Case
+
+    case = Case(cfg)
+    t_end = case.end_time()
+    if cfg["motion"]["driving"] == "forces":
+        from bridgetrain.models.longitudinal import nominal_motion
+        t, x, v = nominal_motion(cfg, case.span.length + case.axle_positions[-1])
+        x_end = float(np.interp(t_end, t, x)) if t_end <= t[-1] else float(x[-1] + max(v[-1], 0.0) * (t_end - t[-1]))
+    else:
+        x_end = float(case.motion.position(t_end))
+    start = float(cfg["motion"]["start_position"])
+    return (start - float(case.axle_positions[-1]), max(x_end, start)), t_end
 
 
 def _check_driving(cfg: dict) -> None:

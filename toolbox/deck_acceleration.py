@@ -17,6 +17,15 @@ from its reference point is a_i + alpha_i x r (+ omega x (omega x r), of order o
 with a_i, alpha_i the segment's translational and angular acceleration (global axes, the
 recorded bridge/segments/acceleration and angular_acceleration).
 
+Sampling: outputs taken every k-th step (k > 1, solver.output_step) would alias what the
+accelerations carry above the output rate's Nyquist frequency (the step-to-step content of stiff
+contacts and sticking friction elements) into the EN range, where no filter removes it (2 wagons,
+bearings with friction 1.8 m below the axis, k_stick 1e10 N/m, h = 0.75 ms: EN 1.11 m/s2 from
+every 2nd step against 0.48 from every step). So with k > 1 the accelerations are the means over
+each output interval, (v_i - v_(i-1)) / dt_out (``interval_mean``): a moving average over k steps,
+which cancels content at the multiples of the output rate and passes the EN range with the gain
+sin(pi f dt_out) / (pi f dt_out) (-0.33 % at 30 Hz with dt_out = 1.5 ms, -0.01 % at 5 Hz).
+
 EN range: each point's history through the EN 1990 A2 low-pass (toolbox/signals.py), then the
 largest |a_z| over time at each point (the envelope) and its largest value and x over the deck.
 """
@@ -49,6 +58,16 @@ def track_line_acceleration(acceleration: np.ndarray, angular_acceleration: np.n
     dx = x - x_ref[segment]
     return (acceleration[:, segment, 2] + eccentricity * angular_acceleration[:, segment, 0]
             - dx[None, :] * angular_acceleration[:, segment, 1])
+
+
+def interval_mean(velocity: np.ndarray, acceleration: np.ndarray, dt: float) -> np.ndarray:
+    """Mean acceleration over each output interval [m s-2 or rad s-2]: (v_i - v_(i-1)) / dt
+    along axis 0 (dt [s] the output interval), the first sample's instantaneous ``acceleration``
+    kept (module docstring: sampling)."""
+    out = np.empty_like(acceleration)
+    out[0] = acceleration[0]
+    out[1:] = np.diff(velocity, axis=0) / dt
+    return out
 
 
 REFINE = True

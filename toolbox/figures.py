@@ -365,25 +365,80 @@ BAND_LABELS = {"max_acceleration_en1990": ("peak deck acceleration (EN 1990 rang
 
 @_styled
 def band_vs_speed(study, metric: str = "max_acceleration_en1990", ax=None, limits=()):
-    """Irregularity study: the mean of ``metric`` over the track realisations and the band up
-    to its empirical 95 % fractile vs speed [km/h], per variant, with ``limits`` [(value, label)]
-    as dashed lines (the datasets study/irregularity/<variant>/<metric>/mean, p95)."""
+    """Irregularity study: per variant, the mean of ``metric`` over the track realisations vs
+    speed [km/h] with its Student 95 % confidence interval (error bars), and the empirical 95 %
+    fractile (dashed) with its distribution-free 95 % confidence interval (shaded; order
+    statistics), with ``limits`` [(value, label)] as dashed lines (the datasets
+    study/irregularity/<variant>/<metric>/mean, mean_ci_low, mean_ci_high, p95, p95_ci_low,
+    p95_ci_high; a file written before the intervals: the band from the mean up to the fractile).
+    What is NaN is not drawn: a speed without an interval (the fractile's needs 59 realisations;
+    the legend names an interval only where one is drawn), a variant whose metric is NaN at every
+    speed. The title gives the realisations per speed and
+    at how many speeds (of every variant drawn) this metric's fractile interval is within the
+    study's tolerance (p95_ci_rel_half_width; tolerance_met's attribute tolerance)."""
+    import json
+
     root = study["study/irregularity"]
     v = root["speeds"][()] * 3.6
+
+    def interval(lo, hi, color, band) -> bool:
+        """Draw an interval where it is finite; False if it is nowhere."""
+        ok = np.isfinite(lo) & np.isfinite(hi)
+        if not ok.any():
+            return False
+        if band:    # shaded over runs of neighbouring speeds with an interval, a bar where a speed has none
+            ax.fill_between(v, np.where(ok, lo, np.nan), np.where(ok, hi, np.nan), color=color, alpha=0.25,
+                            linewidth=0)
+            alone = ok & ~(np.r_[False, ok[:-1]] | np.r_[ok[1:], False])
+            if alone.any():
+                ax.vlines(v[alone], lo[alone], hi[alone], color=color, alpha=0.5, linewidth=4)
+        else:
+            mid = (lo[ok] + hi[ok]) / 2
+            ax.errorbar(v[ok], mid, yerr=(hi[ok] - lo[ok]) / 2, fmt="none", ecolor=color, elinewidth=0.9, capsize=2.5)
+        return True
+
+    counts, met, tolerance = [], [], None
     for variant in [k for k in root if isinstance(root[k], type(root)) and metric in root[k]]:
         g = root[variant][metric]
-        line, = ax.plot(v, g["mean"][()], marker="o", markersize=3, label=f"{variant}: mean")
-        ax.fill_between(v, g["mean"][()], g["p95"][()], color=line.get_color(), alpha=0.25,
-                        label=f"{variant}: up to the 95 % fractile")
+        mean, p95 = g["mean"][()], g["p95"][()]
+        if not (np.isfinite(mean).any() or np.isfinite(p95).any()):
+            continue
+        if "count" in root[variant]:
+            counts.append(root[variant]["count"][()])
+        if "tolerance_met" in root[variant] and "p95_ci_rel_half_width" in g:
+            tolerance = float(root[variant]["tolerance_met"].attrs.get("tolerance", np.nan))
+            met.append(g["p95_ci_rel_half_width"][()])
+        line, = ax.plot(v, mean, marker="o", markersize=3, label=f"{variant}: mean")
+        color = line.get_color()
+        if "p95_ci_low" not in g:
+            ax.fill_between(v, mean, p95, color=color, alpha=0.25, label=f"{variant}: up to the 95 % fractile")
+            continue
+        if interval(g["mean_ci_low"][()], g["mean_ci_high"][()], color, band=False):
+            line.set_label(f"{variant}: mean, bars: 95 % CI")
+        fractile, = ax.plot(v, p95, marker="^", markersize=3, linestyle="--", color=color,
+                            label=f"{variant}: 95 % fractile")
+        if interval(g["p95_ci_low"][()], g["p95_ci_high"][()], color, band=True):
+            fractile.set_label(f"{variant}: 95 % fractile, band: 95 % CI")
     for value, label in limits:
         ax.axhline(value, color="black", linestyle="--", linewidth=1.0, label=label)
     if metric.startswith("daf"):
         _en_factors(study, ax)
-    import json
-    n = json.loads(study.attrs.get("study_parameters", "{}")).get("realisations")
+    if counts:
+        c = np.concatenate(counts)
+        lo, hi = int(c.min()), int(c.max())
+        n = str(lo) if lo == hi else f"{lo}–{hi}"
+    else:
+        n = json.loads(study.attrs.get("study_parameters", "{}")).get("realisations")
     ylabel, title = BAND_LABELS.get(metric, (metric, metric))
-    ax.set(xlabel="speed v [km/h]", ylabel=ylabel,
-           title=f"{title} on irregular track" + (f" ({n} realisations per speed)" if n else ""))
+    title = f"{title} on irregular track" + (f" ({n} realisations per speed)" if n else "")
+    if met and tolerance is not None and np.isfinite(tolerance):
+        w = np.concatenate(met)
+        if not np.isfinite(w).any():
+            title += "\n95 % fractile: no confidence interval with fewer than 59 realisations"
+        else:
+            title += (f"\n95 % fractile's 95 % interval within ±{100 * tolerance:g} % at "
+                      f"{int(np.sum(w <= tolerance + 1e-12))} of {w.size} speeds" + (" (all variants)" if len(met) > 1 else ""))
+    ax.set(xlabel="speed v [km/h]", ylabel=ylabel, title=title)
     if not metric.startswith("daf"):
         ax.set_ylim(0, None)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=2)

@@ -6,7 +6,7 @@ build -> sensors -> assemble -> after_assemble -> one update at t = 0 of the com
 need it before the statics (rail markers placed, laws evaluated) -> dead-load static solution
 (the initial state) -> after_static (friction on, static supports released, static values) ->
 one step at rest (dead-load reactions) -> start (initial velocities, first loads) -> the
-dynamic run with one update per step (generalized-alpha; the time Exudyn passes to the
+dynamic run with one update per step and a correction after each Newton solve (generalized-alpha; the time Exudyn passes to the
 pre-step function is the end of the step, so per-step loads are consistent with the implicit
 step) -> outputs -> summary.
 """
@@ -22,7 +22,7 @@ from bridgetrain.catalogue import series
 from bridgetrain.result import Result
 from bridgetrain.system import System
 
-SLOW_UPDATE = 2.0e-3  # s, interval of the lagged nonlinear updates (profile law, friction limits)
+SLOW_UPDATE = 2.0e-3  # s, interval of the lagged nonlinear updates (the profile law)
 
 
 class Simulation:
@@ -37,6 +37,7 @@ class Simulation:
         self.updating = [self.components[k] for k in order if type(self.components[k]).update is not Component.update]
         self.updating_before_static = [c for c in self.updating if c.updates_before_static]
         self.ending = [c for c in self.components if type(c).end_step is not Component.end_step]
+        self.correcting = [c for c in self.components if type(c).correct is not Component.correct]
         self.last_slow = -1.0
         self.dt = 0.0       # s, the step of the dynamic solves (0 before them: the statics)
 
@@ -64,6 +65,10 @@ class Simulation:
             component.end_step(self.system, step)
         self.system.finish_step()
 
+    def correct(self) -> float:
+        """After a Newton solve: every component's correction; the largest change of force [N]."""
+        return max((component.correct(self.system) for component in self.correcting), default=0.0)
+
     def pre_step(self, t: float) -> None:
         self.step(t)
         if self.progress is not None:
@@ -89,6 +94,8 @@ class Simulation:
         self.each("after_rest")
         self.each("start")
         system.set_pre_step(self.pre_step)
+        if self.correcting:
+            system.set_post_newton(self.correct)
         end_time = self.case.end_time()
         solve_start = _time.perf_counter()
         try:
@@ -112,8 +119,18 @@ def run(case: Case, name: str = "run", progress=None) -> Result:
     """Simulate one crossing of ``case``; never raises for a solver failure.
 
     A failed run returns a Result with status "failed", the message and the time reached.
-    ``progress``, if given, is called with the simulated time [s] once per step.
+    ``progress``, if given, is called with the simulated time [s] once per step. The case's
+    input files are read from its data (bridgetrain.inputs), and the Result carries them (the
+    results file stores them).
     """
+    from bridgetrain.inputs import using_case
+    with using_case(case):
+        result = _run(case, name, progress)
+    result.inputs = dict(case.inputs)
+    return result
+
+
+def _run(case: Case, name: str, progress) -> Result:
     start = _time.perf_counter()
     result = Result(name=name, config_toml=case.toml, speed=case.speed)
     if case.config["bridge"]["model"] == "modal" and case.config["train"]["kind"] in ("moving-forces", "hslm"):

@@ -324,6 +324,12 @@ class System:
         """New friction limit mu N [N] (torque [N m] for a rotational element), at least 0."""
         self.mbs.SetObjectParameter(element.connector, "dynamicFrictionForce", float(max(limit, 0.0)))
 
+    def friction_sliding(self, elements) -> np.ndarray:
+        """Whether each friction element (CoordinateElement) slides in the state being solved
+        (its bristle mode, data coordinate 0: 0 sticks, 1 slides), as a bool array."""
+        index = self._first_index(self.mbs.systemData.GetNodeLTGData, elements, lambda e: e.data_node)
+        return np.asarray(self.mbs.systemData.GetDataCoordinates())[index] != 0.0
+
     def move_point(self, marker: int, local, which: int = 0) -> None:
         """Move a frame marker's point (``which`` None) or a relative marker's point ``which``
         (0 or 1) to ``local`` [m] in its body's axes."""
@@ -556,12 +562,23 @@ class System:
         self.mbs.SetPreStepUserFunction(pre_step)
         self._pre_step_installed = True
 
+    def set_post_newton(self, function) -> None:
+        """Call ``function()`` after every Newton solve of a step, on the solved state; it returns
+        how much the parameters it rewrote from that state changed the step's forces [N]:
+        above the solver's discontinuous tolerance the step is solved again (Exudyn's
+        discontinuous iteration, with the objects' own stick/slip and contact switching), so
+        what it writes (e.g. friction limits mu N) agrees with the state it acts on."""
+        def post_newton(_mbs, _t):
+            return [float(function()), -1.0]
+        self.mbs.SetPostNewtonUserFunction(post_newton)
+
     def close(self) -> None:
         """Release Exudyn's system and what it stored (sensor histories...). Needed: the pre-step
         function Exudyn holds refers back to this object, a cycle through C++ the garbage collector
         cannot break, so every run's system stayed in memory (measured: +50 MB per 3-wagon run,
         a study worker at 7 GB after 21 R1 runs). The system is unusable afterwards."""
         self.mbs.SetPreStepUserFunction(0)
+        self.mbs.SetPostNewtonUserFunction(0)
         self._container.Reset()
         self._recorded = RecordedSensors()     # the recorded state goes with the system
 

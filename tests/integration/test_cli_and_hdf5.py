@@ -103,8 +103,13 @@ def test_info_refuses_a_foreign_hdf5(tmp_path, capsys):
 def test_modes_json_lists_labelled_frequencies(capsys):
     assert main(["modes", "--json", "--count", "4"]) == 0
     modes = json.loads(capsys.readouterr().out)
-    assert [m["label"] for m in modes][:2] == ["vertical bending 1", "lateral bending 1"]
-    assert modes[0]["frequency"] == pytest.approx(4.0, rel=0.01)
+    labels = [m["label"] for m in modes]
+    # the girder's axial mode on its substructure (bridge.pier_stiffness, 1e9 N/m) falls between
+    # the first vertical and the first lateral bending mode
+    assert labels[0] == "vertical bending 1" and {"lateral bending 1", "axial 1"} <= set(labels)
+    # 4.0 Hz with the bearings on the axis (the preset's EI); in the bearing plane 1.8 m below
+    # it on a 1e9 N/m substructure 3.86 Hz (tests/verification/test_span_frequencies.py)
+    assert modes[0]["frequency"] == pytest.approx(3.86, rel=0.01)
 
 
 def test_console_script_entry_point_runs(tmp_path):

@@ -226,7 +226,7 @@ def test_moving_forces_need_no_gravity():
 def test_girder_refusals_on_the_command_line(tmp_path, no_simulation):
     for sets, words in ((["bridge.spans=[1e-9, 27.0]"], ["bridge.spans", "1e-09"]),
                         (["solver.gravity=0"], ["solver.gravity", "freight"]),
-                        (["bridge.modes=1000", "bridge.segments=21"], ["bridge.modes = 1000", "<= 119"])):
+                        (["bridge.modes=1000", "bridge.segments=21"], ["bridge.modes = 1000", "<= 120"])):
         config = [] if "gravity" in sets[0] else [MOVING_FORCES]
         code, err = cli("run", *config, "-q", "-o", tmp_path / "x.h5", *[a for s in sets for a in ("--set", s)])
         refused(code, err, *words)
@@ -235,9 +235,10 @@ def test_girder_refusals_on_the_command_line(tmp_path, no_simulation):
 
 # 10 -- modal span: no more modes than the model has ----------------------------------------------
 def test_more_modes_than_the_span_has_are_refused():
-    with pytest.raises(ConfigError, match=r"bridge\.modes = 1000: 0 \(the automatic set\) or an integer <= 119"):
+    # 21 x 6 coordinates less the 6 rigid bearing axes (the fixed point is elastic on its pier)
+    with pytest.raises(ConfigError, match=r"bridge\.modes = 1000: 0 \(the automatic set\) or an integer <= 120"):
         bt.Case.from_dict(fast(bridge={"modes": 1000, "segments": 21}))
-    assert bt.Case.from_dict(fast(bridge={"modes": 119, "segments": 21})).config["bridge"]["modes"] == 119
+    assert bt.Case.from_dict(fast(bridge={"modes": 120, "segments": 21})).config["bridge"]["modes"] == 120
     bt.Case.from_dict(fast(bridge={"modes": 1000, "model": "segments"}))     # not used by the segment span
 
 

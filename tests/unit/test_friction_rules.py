@@ -56,13 +56,10 @@ def test_array_rules_equal_their_scalar_evaluation():
         assert np.array_equal(together, one_by_one), name
 
 
-def test_update_limits_calls_a_scalar_rule_per_element_and_an_array_rule_once():
-    """FrictionElements.update_limits: a rule without arrays=True per element with floats, a
-    rule with it once for all its elements; limits written only where they changed by more than
-    LIMIT_CHANGE (0.5 %)."""
+def test_compute_limits_calls_a_scalar_rule_per_element_and_an_array_rule_once():
+    """FrictionElements.compute_limits: a rule without arrays=True per element with floats, a
+    rule with it once for all its elements, each at its own source's normal force."""
     from types import SimpleNamespace
-
-    import numpy as np
 
     from bridgetrain.components.elements import FrictionElement, FrictionElements
 
@@ -80,20 +77,46 @@ def test_update_limits_calls_a_scalar_rule_per_element_and_an_array_rule_once():
                 [SimpleNamespace(rule="coulomb", params={"mu": 0.3}) for _ in range(2)]
         fe.elements = [FrictionElement(sp, SimpleNamespace(connector=k), k % 2, fr.rule_of(sp.rule), False)
                        for k, sp in enumerate(specs)]
-        fe.sources, fe.limits, fe.limit_log, fe._read_plan = [None, None], np.full(5, np.nan), [], {}
+        fe.sources, fe._read_plan = [None, None], {}
         fe.groups = fe.rule_groups()
-        normals = [1000.0, 2000.0]
-        fe.read = lambda system, which, signed=False: list(normals)
-        written = {}
-        system = SimpleNamespace(time=lambda: 0.5,
-                                 set_friction_limit=lambda el, limit: written.__setitem__(el.connector, limit))
-        fe.update_limits(system)
+        fe.read = lambda system, which, signed=False: [1000.0, 2000.0]
+        limits = fe.compute_limits(None)
         assert len(calls) == 3
-        assert written == pytest.approx({0: 100.0, 1: 400.0, 2: 300.0, 3: 600.0, 4: 300.0})
-        written.clear()
-        normals[:] = [1003.0, 2100.0]        # +0.3 % (kept) and +5 % (rewritten)
-        fe.update_limits(system)
-        assert written == pytest.approx({1: 420.0, 3: 630.0})
-        assert len(fe.limit_log) == 7
+        assert limits == pytest.approx([100.0, 400.0, 300.0, 600.0, 300.0])
     finally:
         del fr.FRICTION_RULES["test_scalar"]
+
+
+def test_step_limits_predict_correct_and_log():
+    """StepLimits: the first accepted limits at the start; a pre-step accepts the last step's
+    limits and writes their linear extrapolation; a post-Newton writes the solved state's limits
+    and returns the largest change of a sliding element only; limits_at holds each accepted
+    value from its step's end."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from bridgetrain.components.friction_limits import StepLimits
+
+    # system.time() is the end of the step being solved in its post-Newton calls, and the start
+    # of the next step in its pre-step call: the same value
+    state = {"t": 0.0, "normal": np.array([100.0, 200.0]), "sliding": np.array([True, False])}
+    written = {}
+    system = SimpleNamespace(time=lambda: state["t"], friction_sliding=lambda els: state["sliding"],
+                             set_friction_limit=lambda el, limit: written.__setitem__(el, limit))
+    lim = StepLimits(["a", "b"], lambda s: 0.5 * state["normal"])
+    lim.predict(system)                        # before the statics: the current state's limits
+    assert written == {"a": 50.0, "b": 100.0}
+    lim.start(system)
+    state["t"], state["normal"] = 0.001, np.array([110.0, 220.0])
+    assert lim.correct(system) == pytest.approx(5.0)          # sliding a changed by 5 N; b sticks
+    lim.predict(system)                        # t = 1 ms accepted (55, 110): extrapolated from (50, 100)
+    assert written["a"] == pytest.approx(60.0) and written["b"] == pytest.approx(120.0)
+    state["t"] = 0.002
+    assert lim.correct(system) == pytest.approx(5.0)          # the solved state's limit is 55 again
+    state["normal"] = np.array([130.0, 260.0])
+    assert lim.correct(system) == pytest.approx(10.0)         # a second solve of the step: 65
+    lim.predict(system)                        # next pre-step: accepted (65, 130) at 2 ms; 2 x 65 - 55 = 75
+    assert written["a"] == pytest.approx(75.0) and written["b"] == pytest.approx(150.0)
+    held = lim.limits_at(np.array([0.0, 0.0015, 0.002, 0.0025]))
+    assert held[:, 0] == pytest.approx([50.0, 55.0, 65.0, 65.0])

@@ -22,7 +22,10 @@ def test_slowly_pushed_span_sticks_then_slips():
     mu, kA, rate = 0.03, 1e7, 20e3  # -, N/m, N/s
     # bearings on the axis (bearing_height 0): mu N with N the dead-load reaction, which a push
     # below or above the axis would change by its couple
-    case = bt.Case.from_dict({"bridge": {"bearing_stiffness_longitudinal": kA, "bearing_height": 0.0},
+    # rigid substructure (pier_stiffness 0) and stiff bristles (1e10 N/m per bearing): the
+    # sticking span moves by micrometres, the fixed end by kA alone
+    case = bt.Case.from_dict({"bridge": {"bearing_stiffness_longitudinal": kA, "bearing_height": 0.0,
+                                         "pier_stiffness": 0.0, "sliding_bearing_stiffness": 1e10},
                               "nonlinear": {"friction": True, "bearing_friction": mu}})
     system, ctx = build_span(case)
     span, bearings = ctx["span"], ctx["bearings"]

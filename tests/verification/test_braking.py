@@ -109,4 +109,9 @@ def test_prescribed_braking_reaches_the_span_through_the_wheels(friction):
     assert drive.shape[1] == 8
     braking = (t > 0.2) & (t < 1.8)
     share = drive[braking].mean(axis=0) / (m.sum() * a)     # each axle: about its 1/8 share of M a
-    assert share == pytest.approx(np.full(8, 1 / 8), abs=0.02)
+    if friction:
+        # the stuck axle-box crowns (physical sticking stiffness, issue 25) make each bogie one
+        # frame: its two axles share its quarter unevenly (measured 0.104-0.143), the bogie pair not
+        assert share.reshape(-1, 2).sum(axis=1) == pytest.approx(np.full(4, 1 / 4), abs=0.015)
+    else:
+        assert share == pytest.approx(np.full(8, 1 / 8), abs=0.02)

@@ -112,7 +112,10 @@ def _wheel_force_variation(raw):
 
 
 def test_a_wheelset_at_walking_pace_sees_no_steps_at_the_links():
-    out = _wheel_force_variation({"train": {"kind": "wheelset"}, "motion": {"speed": "10 km/h", "start_position": -3.0}})
+    # bearings on the axis: with the bearing plane below it the end segments' longitudinal
+    # motion under the wheelset adds its own (smooth) variation to both rail lines
+    out = _wheel_force_variation({"train": {"kind": "wheelset"}, "motion": {"speed": "10 km/h", "start_position": -3.0},
+                                  "bridge": {"bearing_height": 0.0}})
     print("\nwheelset at 10 km/h: max |Q - Q0|/Q0 and largest step, segments / smooth:", out)
     assert out["smooth"][1] < 5e-3
     assert out["smooth"][0] < 0.5 * out["segments"][0]
@@ -127,7 +130,7 @@ def test_a_wagon_at_walking_pace_is_quasi_static_on_the_smooth_rail():
 
 @pytest.mark.slow
 def test_r1_converges_with_the_number_of_segments():
-    bearings, bridge = "on the axis", {}     # the eccentric bearing plane: bench/bench_rail_line.py
+    bearings, bridge = "on the axis", {"bearing_height": 0.0}     # the eccentric bearing plane: bench/bench_rail_line.py
     values = {}
     for n in (21, 41):
         r = bt.run(bt.Case.from_dict({"train": {"kind": "freight", "wagons": 10}, "motion": {"speed": "80 km/h"},

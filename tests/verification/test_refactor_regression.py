@@ -12,7 +12,11 @@ History: stored before the component refactor (summaries equal to 1e-9 after it,
 (9.81 -> 9.80665 m s-2: multibody deck peaks -3.4e-4, as 9.80665/9.81 - 1) and the influence
 line a single factorisation (static deflections +3e-9). The case "modal-freight-2" (vehicles on
 the modal span) was added later with ``python -m tests.regression_cases --add``, the stored ones
-left as they were.
+left as they were. Regenerated again, deliberately, for issue 25's physics: the bearings in
+their section's plane (presets' bearing_height), the substructure's longitudinal stiffness
+under every bearing line (bridge.pier_stiffness 1e9 N/m, the fixed point too), the wagon
+files' sticking stiffnesses from contact mechanics, friction limits from the same step's normal
+force, and deck accelerations from interval means when outputs are decimated.
 """
 from __future__ import annotations
 

@@ -150,4 +150,7 @@ def test_summary_is_the_stiff_spring_limit(runs, key):
 @pytest.mark.parametrize("key", KEYS)
 def test_nonlinear_summary_is_the_stiff_spring_limit(nonlinear_runs, key):
     rigid, stiff = nonlinear_runs
-    assert rigid.summary[key] == pytest.approx(stiff.summary[key], rel=5e-3)
+    # 1 %: the stick-slip sequence of the friction elements follows the cargo's small
+    # difference (measured with the physical sticking stiffnesses of issue 25: Delta Q/Q 0.52 %,
+    # the others below 0.1 %; 0.5 % before them)
+    assert rigid.summary[key] == pytest.approx(stiff.summary[key], rel=1e-2)

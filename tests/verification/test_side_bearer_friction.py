@@ -5,8 +5,7 @@ components (Vehicles, FrictionElements with the family's element and rule).
 
 Reference (Coulomb): the bearer sticks while F < mu N (the body moves only by the bristle
 stretch F / k_stick), then slides with the friction force mu N. Tolerances: 0.5 % on the
-sliding force (the limit is exact here: N is constant, so the one-step lag of the limit does
-not matter; what remains is the bristle model's transition); while sticking the body follows
+sliding force (the limit is exact here: N is constant; what remains is the bristle model's transition); while sticking the body follows
 the bristle spring's ramp response, within r/(k w) of F/k (+10 %).
 """
 from __future__ import annotations
@@ -16,7 +15,6 @@ import pytest
 
 import bridgetrain as bt
 from bridgetrain.components.base import Context, Step
-from bridgetrain.components.elements import LIMIT_CHANGE as LIMIT_TOL
 from bridgetrain.components.elements import FrictionElements, GapElements
 from bridgetrain.components.span import Bearings, Span
 from bridgetrain.components.vehicles import Guidance, Vehicles
@@ -99,5 +97,6 @@ def test_side_bearer_sticks_then_slides_at_mu_n():
     out = frictions.outputs(system, t, {})
     slip = out["train/connections/side_bearer_friction/slip"].data[:, 0]
     limit = out["train/connections/side_bearer_friction/limit"].data[:, 0]
-    assert limit[-1] == pytest.approx(MU * n, rel=LIMIT_TOL)
+    # the limit is mu N of the spring's force: its dynamic part while the body slides is < 0.1 %
+    assert limit[-1] == pytest.approx(MU * n, rel=1e-3)
     assert not slip[sticking].any() and slip[sliding].all()

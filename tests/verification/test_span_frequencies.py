@@ -61,7 +61,7 @@ def test_bearings_below_the_axis_mobilise_the_girders_longitudinal_mass():
     end; by Rayleigh's quotient with the first mode (theta = pi w0 / L) f1 drops by the factor
     1 / sqrt(1 + 2 (pi h / L)^2) (M = mu L, modal mass mu L / 2), -2.7 % for h = 1.8 m,
     L = 33.6 m; within 0.5 % of that factor (the rest: the axial flexibility of the girder)."""
-    p, fam = _modes_by_family(21, "steel-composite-33.6", bearing_height=1.8)
+    p, fam = _modes_by_family(21, "steel-composite-33.6", bearing_height=1.8, pier_stiffness=0.0)
     h = p.bearing_height
     expected = p.euler_bernoulli_vertical(1) / math.sqrt(1 + 2 * (math.pi * h / p.length) ** 2)
     assert fam["vertical bending"][0] == pytest.approx(expected, rel=5e-3)

@@ -11,6 +11,10 @@ Phases (each optional):
     after_rest(system)          after one step at rest (dead-load reactions of the dynamic solver)
     start(system)               initial velocities before the dynamic run
     update(system, step)        once per time step (``Step``), before the solver's step
+    correct(system) -> error    after every Newton solve of a step: parameters that depend on
+                                the solved state (friction limits) rewritten from it; the
+                                change of force it made [N] (> the solver's discontinuous
+                                tolerance: the step is solved again)
     end_step(system, step)      after every component's update (e.g. flush the span loads)
     outputs(system, t)          its datasets {path: Series} at the output times t [s]
     summary(ds)                 its per-run metrics {name: value} (declared in the catalogue)
@@ -84,6 +88,9 @@ class Component:
 
     def end_step(self, system, step: Step) -> None:
         pass
+
+    def correct(self, system) -> float:
+        return 0.0
 
     def outputs(self, system, t: np.ndarray, earlier: dict) -> dict:
         return {}

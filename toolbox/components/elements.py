@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bridgetrain.components.base import Component, Context
+from bridgetrain.components.friction_limits import StepLimits
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
 from bridgetrain.nonlinear.friction_rules import TAKES_ARRAYS, USES_CLOSING, rule_of
 from bridgetrain.nonlinear.gap import add_gap
@@ -23,14 +24,12 @@ for _kind, _unit in FRICTION_KINDS.items():
     declare("FrictionElements", f"train/connections/{_kind}/force", _unit, ("time", "element"),
             "friction force (torque for a rotational element) of the element")
     declare("FrictionElements", f"train/connections/{_kind}/limit", _unit, ("time", "element"),
-            "friction limit of the element as its rule wrote it (holds until the next write)")
+            "friction limit of the element: its rule at the normal force of the same step")
 declare("FrictionElements", "train/connections/{kind}/slip", "-", ("time", "element"),
         "1 while the friction element slides: its force at the friction limit (|F| >= (1 - 5e-3) limit), 0 while it sticks")
 metric("FrictionElements", "wedge_slip_share", "-", "share of the time the friction wedges slide (mean over the wedges; "
        "NaN without wedge friction)")
 SLIP_AT = 1.0 - 5e-3    # a friction element slides while |F| >= SLIP_AT x its limit
-
-LIMIT_CHANGE = 5e-3   # a friction limit is rewritten only when it changes by more than 0.5 %
 
 
 def by_kind(elements) -> list:
@@ -136,8 +135,8 @@ class FrictionElements(Component):
     """Every dry-friction element of the train spec (wedges, centre-plate yaw and rocking,
     axle-box crowns, side bearers). Inactive for the static solution (the linear stiffness of
     their source holds the body meanwhile); after it they act, sticking at the static state,
-    with limits from their rule, rewritten every lagged update (step.slow_due) when they change
-    by more than LIMIT_CHANGE. Each source is read once per update."""
+    with limits from their rule at the normal force of the state they act in
+    (components/friction_limits.py). Each source is read once per evaluation."""
 
     name = "frictions"
     updates_before_static = True
@@ -160,10 +159,9 @@ class FrictionElements(Component):
                 self.sources.append(source)
             self.elements.append(FrictionElement(f, el, self.sources.index(source), rule_of(f.rule),
                                                  f.rule in USES_CLOSING))
-        self.limits = np.full(len(self.elements), np.nan)   # as last written (NaN: never)
-        self.limit_log = []    # (time [s], element, limit) as written
         self._read_plan = {}
         self.groups = self.rule_groups()
+        self.limits = StepLimits([e.element for e in self.elements], self.compute_limits)
 
     def rule_groups(self) -> list[RuleGroup]:
         """The elements grouped by rule, in first-seen order (RuleGroup)."""
@@ -192,9 +190,8 @@ class FrictionElements(Component):
     def add_sensors(self, system) -> None:
         self.s_fr = [system.object_sensor(e.element.connector, "Force") for e in self.elements]
 
-    def update_limits(self, system) -> None:
-        """Limits from each element's rule at its source's current normal force, written where
-        they changed by more than LIMIT_CHANGE."""
+    def compute_limits(self, system) -> np.ndarray:
+        """Each element's limit from its rule at its source's current normal force [N] (N m)."""
         normal = np.array(self.read(system, "force"))
         closing = np.array(self.read(system, "rate", signed=True)) > 0.0 \
             if any(e.uses_closing for e in self.elements) else None
@@ -207,14 +204,7 @@ class FrictionElements(Component):
             else:
                 new[g.elements] = [g.rule(self.elements[k].spec.params, float(nk), bool(ck))
                                    for k, nk, ck in zip(g.elements, n, c)]
-        last = self.limits
-        changed = np.flatnonzero(np.isnan(last) | (np.abs(new - last) > LIMIT_CHANGE * np.maximum(last, 1.0)))
-        if changed.size:
-            t = system.time()
-            for k in changed.tolist():
-                system.set_friction_limit(self.elements[k].element, new[k])
-                self.limit_log.append((t, k, float(new[k])))
-            last[changed] = new[changed]
+        return new
 
     def _groups(self, which: str, wanted) -> list:
         """[(variable, component, [source index], [object])] of the wanted sources by output."""
@@ -239,30 +229,23 @@ class FrictionElements(Component):
         return out
 
     def update(self, system, step) -> None:
-        if self.elements and step.slow_due:
-            self.update_limits(system)
+        self.limits.predict(system)
+
+    def correct(self, system) -> float:
+        return self.limits.correct(system)
 
     def after_static(self, system) -> None:
         for e in self.elements:
             system.set_active(e.element.connector, True)
-        if self.elements:
-            self.update_limits(system)
         system.start_sticking([e.element for e in self.elements])
-
-    def limits_at(self, t: np.ndarray) -> np.ndarray:
-        """(n, n_elements) friction limit of every element at the times t, as written (a limit
-        holds until the next write)."""
-        out = np.full((t.size, len(self.elements)), np.nan)
-        for time, k, limit in self.limit_log:
-            out[t >= time - 1e-12, k] = limit
-        return out
+        self.limits.start(system)
 
     def outputs(self, system, t, earlier: dict) -> dict:
         """Per kind: the friction force (torque) of the element, its limit and its state by the
         force: slip = 1 while the force is at the limit (|F| >= SLIP_AT limit), 0 while it
         sticks (below it)."""
         ds = {}
-        limits = self.limits_at(t)
+        limits = self.limits.limits_at(t)
         for kind, idx, specs in by_kind(self.elements):
             force = np.column_stack([system.history(self.s_fr[k])[1][:, 0] for k in idx])
             limit = limits[:, idx]

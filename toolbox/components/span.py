@@ -5,14 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 from bridgetrain.components.base import Component, Context
+from bridgetrain.components.friction_limits import StepLimits
 from bridgetrain.models.moving_loads import add_equivalent_loads
 from bridgetrain.models.span import add_span, span_geometry
-from bridgetrain.models.supports import add_bearings, default_bearings
+from bridgetrain.models.supports import add_bearings, default_bearings, sticking_stiffness
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
 from bridgetrain.nonlinear.friction_rules import rule_of
 from bridgetrain.catalogue import declare, metric, series
 from bridgetrain.crossing import COMPLETE, complete, crossing_state
-from bridgetrain.deck_acceleration import deck_points, envelope, track_line_acceleration
+from bridgetrain.deck_acceleration import deck_points, envelope, interval_mean, track_line_acceleration
 from bridgetrain.signals import en1990_cutoff
 
 _FROM_DEAD_LOAD = "from the dead-load equilibrium"
@@ -207,10 +208,13 @@ class Span(Component):
             ds[path] = series(path, np.stack([hist(sn) for sn in sensors], axis=1))
         ds["bridge/segments/x"] = series("bridge/segments/x", self.geometry.x_ref.copy())
         x, seg = deck_points(self.geometry)
-        a = track_line_acceleration(ds["bridge/segments/acceleration"].data,
-                                    ds["bridge/segments/angular_acceleration"].data, self.geometry.x_ref, x, seg,
-                                    self.params.track_eccentricity)
-        dt = float(t[1] - t[0]) if t.size > 1 else self.case.config["solver"]["time_step"]
+        step = self.case.config["solver"]["time_step"]
+        dt = float(t[1] - t[0]) if t.size > 1 else step
+        acc, ang = ds["bridge/segments/acceleration"].data, ds["bridge/segments/angular_acceleration"].data
+        if dt > 1.5 * step:     # outputs every k-th step: interval means, no aliasing (deck_acceleration.py)
+            acc = interval_mean(ds["bridge/segments/velocity"].data, acc, dt)
+            ang = interval_mean(ds["bridge/segments/angular_velocity"].data, ang, dt)
+        a = track_line_acceleration(acc, ang, self.geometry.x_ref, x, seg, self.params.track_eccentricity)
         cutoff = {"en1990_cutoff_Hz": self.en1990_cutoff()}
         ds["bridge/deck/x"] = series("bridge/deck/x", x)
         ds["bridge/deck/acceleration"] = series("bridge/deck/acceleration", a, cutoff)
@@ -254,7 +258,7 @@ class Span(Component):
 class Bearings(Component):
     """The bearings (models/supports.py) and, with ``nonlinear.friction``, stick-slip friction
     mu N along x in the sliding bearings (the vertical bearings of longitudinally free lines) (rule "coulomb", N the bearing's current vertical
-    reaction, lagged one step).
+    reaction in the state the friction acts in: components/friction_limits.py).
 
     The friction elements are inactive for the static solution (the free end finds its
     dead-load position free in x, as a sliding bearing does when the span is erected) and are
@@ -268,9 +272,10 @@ class Bearings(Component):
         self.case = case
         nl = case.config["nonlinear"]
         self.mu = nl["bearing_friction"] if nl["friction"] else None
-        self.k_stick = nl["bearing_sticking_stiffness"]
+        self.k_stick = nl["bearing_sticking_stiffness"]     # None: from the physical compliances
         self.rule = rule_of("coulomb")    # mu N, bound once (called every step)
         self.friction = []   # [(CoordinateElement, BearingHandles)]
+        self.limits = StepLimits([], self.bearing_limits)   # their mu N, from the state they act on
 
     def build(self, system, ctx: Context) -> None:
         span = ctx["span"]
@@ -285,13 +290,14 @@ class Bearings(Component):
         n_estimate = float(geo.masses.sum()) * span.gravity / max(vertical, 1)  # dead load, until updated
         for bh in sliding:
             br = bh.bearing
+            k = self.k_stick or sticking_stiffness(span.params, sum(1 for o in sliding if o.bearing.x == br.x))
             # sticking damping 1e-3 s x the stiffness (8.6 % of critical for the 33.6 m girder at 1e10 N/m)
-            spec = FrictionSpec(limit=self.mu * n_estimate, sticking_stiffness=self.k_stick,
-                                sticking_damping=1e-3 * self.k_stick)
+            spec = FrictionSpec(limit=self.mu * n_estimate, sticking_stiffness=k, sticking_damping=1e-3 * k)
             el = add_friction(system, span.handles.ground, span.handles.bodies[br.point], [br.x, br.y, br.z],
                               [0.0, br.y, br.z], [1, 0, 0], spec)
             system.set_active(el.connector, False)
             self.friction.append((el, bh))
+        self.limits = StepLimits([el for el, _ in self.friction], self.bearing_limits)
 
     def add_sensors(self, system) -> None:
         self.s_brg = [[(system.object_sensor(o.index, o.output), o.sign) for o in bh.objects] for bh in self.handles]
@@ -301,6 +307,7 @@ class Bearings(Component):
         for el, _ in self.friction:
             system.set_active(el.connector, True)
         system.start_sticking([el for el, _ in self.friction])
+        self.limits.start(system)
 
     def after_rest(self, system) -> None:
         # Dead-load reactions from the dynamic solver itself, one step at rest: Exudyn 1.13's
@@ -308,10 +315,17 @@ class Bearings(Component):
         self.dead = np.array([sum((sign * system.history(sn)[1][0] for sn, sign in objs), np.zeros(3))
                               for objs in self.s_brg])
 
+    def bearing_limits(self, system) -> np.ndarray:
+        """mu N [N] of each sliding bearing, N its vertical reaction in the current state."""
+        normal = np.array([sum(abs(np.asarray(system.output(o.index, o.output))[2]) for o in bh.objects)
+                           for _, bh in self.friction])
+        return self.rule({"mu": self.mu}, normal, False)
+
     def update(self, system, step) -> None:
-        for el, bh in self.friction:
-            n = sum(abs(np.asarray(system.output(o.index, o.output))[2]) for o in bh.objects)
-            system.set_friction_limit(el, self.rule({"mu": self.mu}, n, False))
+        self.limits.predict(system)
+
+    def correct(self, system) -> float:
+        return self.limits.correct(system)
 
     def outputs(self, system, t, earlier: dict) -> dict:
         ds = {}

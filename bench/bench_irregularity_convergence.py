@@ -1,0 +1,128 @@
+"""Benchmark (issue 25, "Must show"): does the irregularity study's answer converge in the time
+step? 3 loaded 12-132 wagons on the default 33.6 m span, ERRI-low tracks, every nonlinear element
+on (the resonance study's "nonlinear" variant: friction wedges, centre plate, side bearers,
+axle-box crowns, the sliding bearings' friction, clearances, S1002 profile), one speed in the
+resonance zone (default: the highest predicted resonance speed n0 D / i within 40..120 km/h),
+``--realisations`` track realisations (default 20; seeds track.irregularity_seed + k, the same
+tracks at both steps), at the default step h and at h / 2: prints, of the EN 1990 deck
+acceleration, the mean (with its Student 95 % interval), the empirical 95 % fractile (with its
+distribution-free 95 % interval when there are >= 59 realisations), the normal fractile mean +
+1.645 sd, their relative differences h/2 against h (the issue asks within 5 %), and the paired
+per-realisation difference (the same track at both steps).
+
+Each step is one irregularity study file (``--out DIR``, default a temporary folder): run the same
+command again with the same --out to resume it.
+
+Run:  python bench/bench_irregularity_convergence.py [--realisations 20] [--speed KMH] [--workers N]
+      [--end-time S] [--out DIR] [--set section.key=value ...]
+      (smoke test: --realisations 2 --end-time 0.3)
+"""
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+import bridgetrain as bt
+from bridgetrain import studies
+
+METRIC = "max_acceleration_en1990"
+VARIANT = "nonlinear"       # every nonlinear element (studies/resonance.py VARIANTS)
+SPECTRUM = "ERRI-low"
+
+
+def _value(text: str):
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def base_case(wagons: int, end_time: float, extra: dict) -> bt.Case:
+    raw = {"train": {"kind": "freight", "wagons": wagons, "wagon": "12-132-loaded"},
+           "track": {"irregularity": SPECTRUM, "irregularity_seed": 1}, "solver": {"end_time": end_time}}
+    for key, value in extra.items():
+        section, name = key.split(".", 1)
+        raw.setdefault(section, {})[name] = _value(value)
+    return bt.Case.from_dict(raw)
+
+
+def resonance_speed(case: bt.Case) -> float:
+    """The highest predicted resonance speed [m s-1] within the resonance study's 40..120 km/h."""
+    from bridgetrain import en1991
+    from bridgetrain.studies.resonance import wagon_spacing
+    predicted = en1991.resonance_speeds(case.span.vertical_frequency(1), wagon_spacing(case), 40 / 3.6, 120 / 3.6)
+    if not predicted:
+        raise SystemExit("no predicted resonance speed within 40..120 km/h: give --speed")
+    return max(v for _, v in predicted)
+
+
+def run_study(case: bt.Case, speed: float, n: int, path: Path, workers, quiet: bool) -> dict:
+    options = {"speeds": [speed], "realisations": n, "variants": [VARIANT], "spectrum": [SPECTRUM]}
+    t0 = time.perf_counter()
+    studies.run("irregularity", case, path, options, workers=workers, progress=not quiet)
+    wall = time.perf_counter() - t0
+    with h5py.File(path, "r") as f:
+        g = f[f"study/irregularity/{VARIANT}/{METRIC}"]
+        out = {k: float(g[k][0]) for k in ("mean", "sd", "p95", "p95_normal", "mean_ci_low", "mean_ci_high",
+                                          "p95_ci_low", "p95_ci_high")}
+        s = f["summary"]
+        runs = s["run"].asstr()[()]
+        ok = s["status"].asstr()[()] == "ok"
+        out["values"] = {r[-4:]: float(a) for r, a, good in zip(runs, s[METRIC][()], ok) if good}
+        out["count"] = int(f[f"study/irregularity/{VARIANT}/count"][0])
+    out["wall"] = wall
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--realisations", type=int, default=20, help="track realisations (default 20)")
+    parser.add_argument("--speed", type=float, default=None, help="speed in km/h (default: a resonance speed)")
+    parser.add_argument("--wagons", type=int, default=3)
+    parser.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
+    parser.add_argument("--end-time", type=float, default=0.0, help="simulated time [s], 0: the whole crossing")
+    parser.add_argument("--out", default=None, help="folder of the two study files (kept: rerun to resume)")
+    parser.add_argument("--set", action="append", default=[], help="section.key=value on the base case")
+    parser.add_argument("-q", "--quiet", action="store_true")
+    args = parser.parse_args()
+    case = base_case(args.wagons, args.end_time, dict(item.split("=", 1) for item in args.set))
+    speed = args.speed / 3.6 if args.speed else resonance_speed(case)
+    h = float(case.config["solver"]["time_step"])
+    folder = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="bench_irregularity_"))
+    folder.mkdir(parents=True, exist_ok=True)
+    print(f"{args.wagons} x 12-132-loaded, {SPECTRUM}, variant {VARIANT} (every nonlinear element), "
+          f"{speed * 3.6:.2f} km/h, {args.realisations} realisations, h = {h * 1e3:g} ms and h/2; files in {folder}",
+          flush=True)
+    rows = {}
+    for label, step in (("h", h), ("h/2", h / 2)):
+        tag = f"{step * 1e6:.0f}us"
+        rows[label] = run_study(case.with_changes({"solver.time_step": step}), speed, args.realisations,
+                                folder / f"irregularity_{tag}.h5", args.workers, args.quiet)
+        r = rows[label]
+        print(f"{label:>4} ({step * 1e3:g} ms, {r['count']} finished, {r['wall']:.0f} s): "
+              f"mean {r['mean']:.4f} m/s2 [95 % CI {r['mean_ci_low']:.4f} .. {r['mean_ci_high']:.4f}], "
+              f"p95 {r['p95']:.4f} "
+              + ("[no distribution-free 95 % CI with n < 59]" if np.isnan(r["p95_ci_low"]) else
+                 f"[95 % CI {r['p95_ci_low']:.4f} .. {r['p95_ci_high']:.4f}]")
+              + f", p95_normal {r['p95_normal']:.4f}", flush=True)
+    a, b = rows["h"], rows["h/2"]
+    print("\nh/2 against h (the issue asks within 5 %):")
+    for key in ("mean", "p95", "p95_normal"):
+        change = b[key] / a[key] - 1 if a[key] else np.nan
+        print(f"  {key:<10} {a[key]:.4f} -> {b[key]:.4f}  {change:+.2%}" + ("  OK" if abs(change) <= 0.05 else "  > 5 %"))
+    common = sorted(set(a["values"]) & set(b["values"]))
+    if common:
+        d = np.array([b["values"][k] / a["values"][k] - 1 for k in common if a["values"][k]])
+        print(f"  paired, the same track at both steps ({d.size} realisations): mean {d.mean():+.2%}, "
+              f"largest |change| {np.abs(d).max():.2%}")
+
+
+if __name__ == "__main__":
+    main()

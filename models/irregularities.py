@@ -181,19 +181,48 @@ def generate(name: str, seed: int, x_range: tuple, wavelengths=(1.0, 120.0), ste
     return TrackIrregularity(x, vertical, lateral, name, int(seed), tuple(float(v) for v in wavelengths))
 
 
+QUOTE = 80     # characters of a file's content quoted in a message (a 5 MB line is not echoed whole)
+
+
+def quoted(text: str, limit: int = QUOTE) -> str:
+    """``text`` as a message quotes it: its repr (invisible characters such as a BOM shown as
+    escapes), cut to ``limit`` characters with the full length stated."""
+    if len(text) <= limit:
+        return repr(text)
+    return f"{text[:limit]!r}... ({len(text)} characters)"
+
+
 def read_file(path: str) -> TrackIrregularity:
-    """A track file: CSV with the header ``x, z_left, z_right, y_left, y_right`` (m), x strictly
-    ascending. Raises ValueError with what is wrong (the configuration turns it into a ConfigError)."""
-    with open(path, encoding="utf-8") as f:
-        header = [h.strip() for h in f.readline().split(",")]
-        if tuple(header) != FILE_HEADER:
-            raise ValueError(f"the first line must be the header '{', '.join(FILE_HEADER)}' (found '{', '.join(header)}')")
+    """A track file: CSV (UTF-8, a byte order mark as Excel writes it allowed) with the header
+    ``x, z_left, z_right, y_left, y_right`` (m), then five numbers per line (blank lines and
+    ``#`` comments skipped), x strictly ascending. Raises ValueError with what is wrong, file
+    content quoted to at most QUOTE characters (the configuration turns it into a ConfigError)."""
+    with open(path, "rb") as f:
+        raw = f.read()
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"UTF-8 text (byte 0x{raw[e.start]:02x} at position {e.start} is not UTF-8)") from None
+    lines = text.splitlines()
+    first = lines[0] if lines else ""
+    if tuple(h.strip() for h in first.split(",")) != FILE_HEADER:
+        raise ValueError(f"the first line must be the header '{', '.join(FILE_HEADER)}' (found {quoted(first)})")
+    rows = []
+    for number, line in enumerate(lines[1:], start=2):
+        content = line.split("#", 1)[0].strip()
+        if not content:
+            continue
+        cells = content.split(",")
         try:
-            data = np.loadtxt(f, delimiter=",", ndmin=2)
-        except ValueError as e:
-            raise ValueError(f"five numeric columns after the header ({e})") from None
-    if data.shape[0] < 2 or data.shape[1] != 5:
+            if len(cells) != 5:
+                raise ValueError
+            rows.append([float(c) for c in cells])
+        except ValueError:
+            raise ValueError(f"five numeric columns after the header, separated by commas (line {number}: "
+                             f"{quoted(line)})") from None
+    if len(rows) < 2:
         raise ValueError("at least two rows of five columns")
+    data = np.array(rows, dtype=float)
     if not np.all(np.isfinite(data)):
         raise ValueError("finite numbers only")
     if np.any(np.diff(data[:, 0]) <= 0):

@@ -5,8 +5,10 @@ Per section (names ``lNN.sK.*`` as in the results file): ``body``, ``bogie{1,2}.
 wheelset, at each axle box), 4 secondary spring sets (body - frame, each side of each bogie,
 their x stiffness the traction rods), and a coupler between consecutive sections (two draft
 gears in series, as between wagons). Geometry: x forward from the locomotive's first section
-centre, y left, z up from the top of rail. A locomotive file is validated by the same schema as
-a wagon file (models/wagon_schema.py: the shipped 2ES6 file is its template).
+centre, y left, z up from the top of rail. A locomotive file is validated by the same schema
+machinery as a wagon file (models/wagon_schema.py, its LOCOMOTIVE rules: the shipped 2ES6 file is
+its template; whole sections, no overlapping axles, masses, inertias and the suspension's x, y,
+z stiffnesses > 0, the gross mass as its bodies', each stage's static deflection bounded).
 """
 from __future__ import annotations
 

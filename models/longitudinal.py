@@ -46,8 +46,9 @@ def nominal_motion(config: dict, end_position: float):
     m = config["motion"]
     braked = None
     if tr.get("locomotive", "none") != "none":   # the locomotives' axles come first and have no shoe brakes
-        from bridgetrain.models.locomotive import locomotive_axles, locomotive_preset
-        n_loco = locomotive_axles(locomotive_preset(tr["locomotive"]))[0].size * int(tr["locomotives"])
+        from bridgetrain.models.locomotive import locomotive_axles
+        from bridgetrain.models.presets import locomotive_data
+        n_loco = locomotive_axles(locomotive_data(tr["locomotive"]))[0].size * int(tr["locomotives"])
         braked = np.arange(offsets.size) >= n_loco
     return rigid_train_motion(mass, m["speed"], m["start_position"], brakes_from_config(config, offsets, braked),
                               traction_from_config(config), end_position)

@@ -56,10 +56,10 @@ def wagon_preset(name: str) -> dict:
     A name ending in ``.toml`` is read as a user parameter file of the same layout as the
     shipped presets (models/data/wagons/*.toml)."""
     if name.endswith(".toml"):
-        from pathlib import Path
+        from bridgetrain.inputs import read_text
         from bridgetrain.models.wagon_schema import validate_wagon
         try:
-            data = tomllib.loads(Path(name).read_text(encoding="utf-8"))
+            data = tomllib.loads(read_text(name, "train.wagon"))    # the case's data of the file (inputs.py)
         except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
             raise ConfigError("train.wagon", name, "a readable wagon parameter file (TOML, UTF-8)", str(exc)) from None
         validate_wagon(data, _load("wagons", "12-132-loaded"), name)
@@ -67,3 +67,13 @@ def wagon_preset(name: str) -> dict:
     if name not in wagon_names():
         raise ConfigError("train.wagon", name, "a wagon preset", closest(name, wagon_names()))
     return _load("wagons", name)
+
+
+def locomotive_data(name: str) -> dict:
+    """The parameter set of locomotive ``name`` (models/locomotive.locomotive_preset); a .toml
+    file is read as the case's input file (bridgetrain.inputs: its checked or stored data)."""
+    from bridgetrain.models import locomotive as loco
+    if name.endswith(".toml"):
+        from bridgetrain.inputs import read_with
+        return read_with(loco.locomotive_preset, name, "train.locomotive")
+    return loco.locomotive_preset(name)

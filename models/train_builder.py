@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bridgetrain.errors import ConfigError
+from bridgetrain.models.constants import G_STANDARD
 
 from bridgetrain.models.vehicle import BodySpec, ConnectionSpec, GapElementSpec, VehicleSpec, WheelSpec
 from bridgetrain.models.wagon import coupler_params, first_axle_offset, wagon_length, wagon_spec
@@ -98,7 +99,8 @@ def freight_train_spec(train: dict, start_position: float, nonlinear: dict | Non
     loco_name = train.get("locomotive", "none")
     if loco_name != "none":
         from bridgetrain.models import locomotive as loco
-        data = loco.locomotive_preset(loco_name)
+        from bridgetrain.models.presets import locomotive_data
+        data = locomotive_data(loco_name)
         x_face = start_position + loco.section_length(data) / 2 - loco.first_axle_offset(data)
         sections = int(data["axles"]["sections"])
         k_ll, c_ll = loco.coupler_pair(data["coupler"], data["coupler"])
@@ -170,9 +172,14 @@ def check_vehicle(config: dict, spec) -> None:
         law = spec.laws[w.name]
         q0 = getattr(law, "static_wheel_load", None)
         if q0 is not None and not 5e3 <= q0 <= MAX_STATIC_WHEEL_LOAD:
-            raise ConfigError("train.wagon", config["train"]["wagon"],
-                              f"static wheel loads of 5 .. {MAX_STATIC_WHEEL_LOAD / 1e3:g} kN for the linear contact law "
-                              f"(this vehicle: {q0 / 1e3:.1f} kN)")
+            # the vehicle the wheel belongs to: a locomotive's wheels are lNN.sK.wsJ.side (freight_train_spec)
+            key = "train.locomotive" if w.name.startswith("l") else "train.wagon"
+            gross = 8 * q0 / G_STANDARD
+            raise ConfigError(key, config["train"][key.split(".")[1]],
+                              f"[axles] gross_mass = {gross:.6g} kg: {5e3 * 8 / G_STANDARD:.6g} to "
+                              f"{MAX_STATIC_WHEEL_LOAD * 8 / G_STANDARD:.6g} kg, for static wheel loads of 5 .. "
+                              f"{MAX_STATIC_WHEEL_LOAD / 1e3:g} kN for the linear contact law (gross_mass g / 8; this "
+                              f"vehicle: {q0 / 1e3:.1f} kN)")
     h_max, body, f = contact_step_limit(spec)
     if h > h_max:
         raise ConfigError("solver.time_step", h, f"at most {h_max:.3g} s = 1/(8 f_contact) for the "

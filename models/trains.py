@@ -32,7 +32,7 @@ def with_locomotives(train: dict, x: np.ndarray, p: np.ndarray):
     preset ``locomotive``: every axle's position behind the first locomotive axle and its load."""
     from bridgetrain.models import locomotive as loco
     from bridgetrain.models.wagon import first_axle_offset as wagon_first_axle
-    data = loco.locomotive_preset(train["locomotive"])
+    data = presets.locomotive_data(train["locomotive"])
     n = int(train["locomotives"])
     lx, lp = loco.locomotive_axles(data)
     length = loco.locomotive_length(data)

@@ -174,8 +174,13 @@ def table_from_config(config: dict) -> ProfileContactTable:
     back-to-back and tape-circle offset, the [nonlinear] profile keys)."""
     from bridgetrain.models.presets import wagon_preset
 
+    from bridgetrain.inputs import local
+
     nl = config["nonlinear"]
     bogie = wagon_preset(config["train"]["wagon"])["bogie"]
+    # a profile file: the case's data of it (bridgetrain.inputs), a copy named by its content (the cache's key)
+    files = [local(nl[f"{w}_profile_file"], f"nonlinear.{w}_profile_file") if nl[f"{w}_profile"] == "file"
+             else nl[f"{w}_profile_file"] for w in ("wheel", "rail")]
     return profile_contact_table(config["track"]["gauge"], bogie["back_to_back"], bogie["tape_circle_offset"],
                                  nl["wheel_profile"], nl["rail_profile"], nl["rail_inclination"],
-                                 nl["wheel_profile_file"], nl["rail_profile_file"], wheel_radius=bogie["wheel_radius"])
+                                 *files, wheel_radius=bogie["wheel_radius"])

@@ -43,8 +43,11 @@ def plan(case, options: dict):
         if t not in TRAINS:
             raise ConfigError("--trains", t, "HSLM trains A1..A10, comma-separated", closest(t, TRAINS))
     line = options.get("line_speed", DEFAULT_LINE_SPEED)
-    if not 0 < line <= 600 / 3.6:
-        raise ConfigError("--line-speed", round(line * 3.6, 3), "a line speed in km/h, > 0 and <= 600")
+    from bridgetrain.config import SCHEMA
+    highest = SCHEMA["motion"]["speed"].high / 1.2      # m/s: 1.2 x the line speed within motion.speed's range
+    if not 0 < line <= highest:
+        raise ConfigError("--line-speed", round(line * 3.6, 3), f"a line speed in km/h, > 0 and <= {highest * 3.6:g} "
+                          f"(the range ends at 1.2 x it, motion.speed <= {highest * 1.2 * 3.6:g} km/h)")
     if options.get("speeds") is not None:
         speeds = np.asarray(options["speeds"], dtype=float)
     else:

@@ -28,13 +28,58 @@ class Case:
 
     config: dict
     user: dict = field(default_factory=dict, compare=False)
+    # {parameter: (path, bytes)} of the input files the configuration reads (bridgetrain.inputs):
+    # read once when the case is made, then used by every reader of the case and stored with its
+    # results; ``refused`` {path: (parameter, origin)}: paths a stored configuration names without
+    # stored data (Case.from_stored: never opened)
+    inputs: dict = field(default_factory=dict, compare=False, repr=False)
+    refused: dict = field(default_factory=dict, compare=False, repr=False)
 
     # --- constructors ----------------------------------------------------------------
     @classmethod
-    def from_dict(cls, raw: dict | None = None) -> "Case":
-        case = cls(cfg.resolve(raw or {}), copy.deepcopy(raw or {}))
+    def from_dict(cls, raw: dict | None = None, inputs: dict | None = None, refused: dict | None = None) -> "Case":
+        """The case of configuration ``raw`` (as written). ``inputs`` {parameter: (path, bytes)}:
+        input files' data to use instead of reading the paths (another case's, or stored in a
+        results file); ``refused``: paths never to open (Case.from_stored)."""
+        from bridgetrain import inputs as files
+        with files.using({path: data for path, data in (inputs or {}).values()}, refused):
+            config = cfg.resolve(raw or {})
+            snapshot = files.snapshot(config)
+        case = cls(config, copy.deepcopy(raw or {}), snapshot, dict(refused or {}))
         case.check_run_length()
         return case
+
+    @classmethod
+    def from_stored(cls, text: str, inputs: dict, origin: str, config: dict | None = None,
+                    changes: dict | None = None) -> "Case":
+        """The case of a configuration stored in a results file (``text``, resolved TOML) with the
+        input files stored with it (``inputs`` {parameter: (path, bytes)}, bridgetrain.inputs.stored):
+        their data is used and a path the stored configuration names without stored data is
+        refused, never opened (``origin`` names the file in messages).
+
+        ``config`` (a configuration as written, e.g. ``run CONFIG --from FILE RUN``) and
+        ``changes`` ({"section.key": value}, --set) apply on top as ``with_changes`` would on
+        the configuration as written: every key whose stored value is the one the rest of the
+        configuration gives it anyway (the preset's span values, the automatic segments, span
+        model, time step, start position, the train's generated axles and name) counts as
+        derived and follows the change (stored_as_written), so the configuration stored with the
+        new run is the one it computes (issue 30 family 14: a new preset or train kind on top of
+        a stored configuration kept the old span's values and the old train's axles). The input
+        files CONFIG or --set name are read from disk."""
+        from bridgetrain import inputs as files
+        stored = cfg.parse_toml_text(text, origin)
+        layers = [layer for layer in (config, _overrides_to_dict(changes)) if layer]
+        fresh = {path for layer in layers for path in files.paths(layer).values()}
+        data, refused = files.overlay_of(stored, inputs, origin, fresh)
+        kept = {p: (path, data[path]) for p, path in files.paths(stored).items() if path in data}
+        if not layers:
+            return cls.from_dict(stored, kept, refused)
+        with files.using(data, refused):
+            written = stored_as_written(stored)
+        raw = written
+        for layer in layers:
+            raw = cfg.merge(raw, layer)
+        return cls.from_dict(raw, kept, refused)
 
     def check_run_length(self) -> None:
         """At most MAX_STEPS time steps (the solver counts them in a 32-bit integer, and every
@@ -60,13 +105,15 @@ class Case:
         return cls.from_dict(cfg.merge(raw, _overrides_to_dict(overrides)))
 
     @classmethod
-    def from_toml_text(cls, text: str) -> "Case":
-        return cls.from_dict(cfg.parse_toml_text(text))
+    def from_toml_text(cls, text: str, inputs: dict | None = None) -> "Case":
+        return cls.from_dict(cfg.parse_toml_text(text), inputs)
 
     def with_changes(self, changes: dict) -> "Case":
         """A new case with ``{"section.key": value}`` changes on top of what the user wrote,
-        resolved and validated anew (a new bridge preset fills the keys the user did not set)."""
-        return Case.from_dict(cfg.merge(copy.deepcopy(self.user), _overrides_to_dict(changes)))
+        resolved and validated anew (a new bridge preset fills the keys the user did not set).
+        The input files keep this case's data (a path the changes name anew is read)."""
+        return Case.from_dict(cfg.merge(copy.deepcopy(self.user), _overrides_to_dict(changes)), self.inputs,
+                              self.refused)
 
     # --- views -------------------------------------------------------------------------
     @property
@@ -116,6 +163,43 @@ class Case:
         if not np.isfinite(t_exit):  # the train stops on or before the span
             t_exit = self.motion.stop_time
         return float(t_exit + s["after_time"])
+
+
+# keys a resolved configuration fills itself when they are not written (besides the span preset's)
+DERIVED = (("bridge", "length"), ("bridge", "segments"), ("bridge", "model"), ("train", "name"),
+           ("train", "axle_positions"), ("train", "axle_loads"), ("motion", "start_position"), ("solver", "time_step"))
+
+
+def stored_as_written(resolved: dict) -> dict:
+    """The configuration as written that a stored resolved configuration is: ``resolved`` without
+    the keys whose values the rest of it gives anyway (every [bridge] key but the preset: the
+    preset's or the schema's value; and DERIVED), so that a change on top of it (a new preset, a
+    new train kind) is resolved as Case.with_changes resolves one: the derived keys follow it.
+    It resolves to ``resolved`` again, key by key (the keys without which it would not are kept;
+    if none is found, ``resolved`` itself)."""
+    whole = copy.deepcopy(resolved)
+    candidates = [("bridge", k) for k in resolved.get("bridge", {}) if k != "preset"]
+    candidates += [key for key in DERIVED if key[1] in resolved.get(key[0], {}) and key not in candidates]
+    removed = set(candidates)
+    for _ in range(len(candidates) + 1):
+        written = copy.deepcopy(whole)
+        for section, key in removed:
+            written[section].pop(key, None)
+        try:
+            got = cfg.resolve(written)
+        except ConfigError as exc:
+            section, _, key = str(exc.key).partition(".")
+            if (section, key) not in removed:
+                return whole
+            removed.discard((section, key))
+            continue
+        differ = {(s, k) for (s, k) in removed if got[s].get(k) != whole[s].get(k)}
+        if not differ:
+            same = all(got[s].get(k) == whole.get(s, {}).get(k) for s in got for k in got[s])
+            return written if same else whole
+        # the written keys first: a DERIVED key may differ only because one of them is missing
+        removed -= (differ - set(DERIVED)) or differ
+    return whole
 
 
 def default_case_raw() -> dict:

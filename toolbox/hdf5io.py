@@ -3,6 +3,10 @@
     /                 attrs format="bridgetrain-results", format_version, bridgetrain_version,
                       exudyn_version, created (ISO 8601), complete (bool)
     /config           the resolved configuration (TOML text) of the file's case
+    /inputs/          the input files /config names (track file, profiles, wagon and locomotive
+                      files): one string dataset each with its whole content, attrs path, sha256
+                      (bridgetrain.inputs; each run's own under /runs/<name>/inputs/); report and
+                      run --from read them from here, never from the stored path
     /runs/<name>/     one group per run; attrs status, message, wall_time [s], time_reached [s],
                       speed [m s-1]; a "config" string dataset; time (dimension scale) and outputs
     /summary/         run, status, speed, max_deflection, max_acceleration,
@@ -113,7 +117,11 @@ class ResultsWriter:
     written, the file is marked ``complete = False`` and still renamed, so nothing finished is lost.
     """
 
-    def __init__(self, path, config_text: str, study: dict | None = None, order: list[str] | None = None):
+    def __init__(self, path, config_text: str, study: dict | None = None, order: list[str] | None = None,
+                 inputs: dict | None = None):
+        """``inputs`` {parameter: (path, bytes)}: the input files of ``config_text`` (/inputs/,
+        bridgetrain.inputs); each run's own are stored with it (Result.inputs)."""
+        from bridgetrain import inputs as files
         self.path = Path(path)
         self.partial = self.path.with_name(self.path.name + ".partial")
         self.file = h5py.File(self.partial, "w")
@@ -122,6 +130,7 @@ class ResultsWriter:
             a[k] = v
         cfg = self.file.create_dataset("config", data=config_text, dtype=_STR)
         cfg.attrs.update(units="", description="the file's resolved configuration (TOML)")
+        files.write(self.file, inputs or {})
         self.file.create_group("runs")
         self.rows: list[dict] = []
         self.order = order
@@ -141,6 +150,8 @@ class ResultsWriter:
             g.attrs["solver_messages"] = "\n".join(result.solver_messages)
         cfg = g.create_dataset("config", data=result.config_toml, dtype=_STR)
         cfg.attrs.update(units="", description="this run's resolved configuration (TOML): reruns exactly")
+        from bridgetrain import inputs as files
+        files.write(g, getattr(result, "inputs", None) or {})
         time = None
         if histories and "time" in result.datasets:
             time = write_series(g, "time", result.datasets["time"])
@@ -300,9 +311,14 @@ def reattach_dimensions(run_group) -> None:
                 ds.dims[k].attach_scale(group[dim])
 
 
-def write_results(path, results, config_text: str, study: dict | None = None, histories: bool = True) -> Path:
-    """Write a complete results file with the given runs (``histories`` False: summaries only)."""
-    with ResultsWriter(path, config_text, study) as w:
+def write_results(path, results, config_text: str, study: dict | None = None, histories: bool = True,
+                  inputs: dict | None = None) -> Path:
+    """Write a complete results file with the given runs (``histories`` False: summaries only).
+    ``inputs``: the input files of ``config_text`` (default: the first run's, when its
+    configuration is ``config_text``)."""
+    if inputs is None and results and results[0].config_toml == config_text:
+        inputs = getattr(results[0], "inputs", None)
+    with ResultsWriter(path, config_text, study, inputs=inputs) as w:
         for r in results:
             w.add(r, histories)
     return Path(path)
@@ -336,6 +352,37 @@ def check_replaceable(path, name: str = "-o") -> None:
     if not ours:
         raise ConfigError(name, str(p), "a new file, or a bridgetrain results file to replace "
                           "(this file is something else: it is left as it is)")
+
+
+def check_run_target(path, name: str = "-o", source=None) -> None:
+    """The file a single run is written to (``run``, ``run --from``, Result.save) must not be
+    the file it is rerun from (``source``: ``run --from S.h5 RUN -o S.h5`` replaced an 8-run
+    study with one run, issue 30 family 1), nor the file or index of a study, nor a results file
+    of several runs: replacing it would lose them. ConfigError naming ``name`` and the file."""
+    p = Path(path)
+    if source is not None and p.exists():
+        try:
+            same = os.path.samefile(p, source)
+        except OSError:
+            same = False
+        if same:
+            raise ConfigError(name, str(p), f"a file other than the --from file {str(source)!r}: the run is read from "
+                              "that file and would replace it (write it to a new file)")
+    if Path(str(p) + ".runs").is_dir():
+        raise ConfigError(name, str(p), "a file that is not the index of a study (its run folder "
+                          f"{p.name}.runs is there: resume the study, or write the run to a new file)")
+    if not p.exists():
+        return
+    try:
+        with h5py.File(p, "r") as f:
+            study = _as_text(f.attrs.get("study", ""))
+            runs = len(f["runs"]) if isinstance(f.get("runs"), h5py.Group) else 0
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError):
+        return      # not a results file: check_replaceable refuses it
+    if study or runs > 1:
+        what = f"the file of study {study!r} with {runs} run(s)" if study else f"a results file of {runs} runs"
+        raise ConfigError(name, str(p), f"a new file, or a results file of one run to replace (this is {what}: it "
+                          "is left as it is; write the run to a new file, or remove this one first)")
 
 
 def open_results(path) -> h5py.File:

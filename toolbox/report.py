@@ -17,6 +17,9 @@ Pages (matplotlib PdfPages, metadata Title/Author/Subject/CreationDate set):
    against the static envelope x Phi2 and x the Annex C factor), and for
    multibody/force-driven trains wheel, coupler, speed and braking figures;
 5. the span's mode shapes (recomputed from the stored configuration).
+The case is the stored configuration with the input files stored in the results file
+(bridgetrain.inputs): no input file is read from disk, and a path the configuration names
+without stored data (a file of an older bridgetrain, a crafted /config) is refused, never opened.
 Any results file of format_version <= the current one is read; missing datasets (older
 layouts) leave their figure out. A damaged or foreign file is refused (ConfigError, exit 2), and
 the PDF is written as .partial and renamed, so no half-written report is left.
@@ -45,9 +48,12 @@ def _text(v):
     return v.decode() if isinstance(v, bytes) else str(v)
 
 
-def _case(f):
+def _case(f, path="file"):
+    """The file's case: its stored configuration with the input files stored with it (a path it
+    names without stored data is refused, never opened: bridgetrain.inputs)."""
+    from bridgetrain import inputs
     from bridgetrain.case import Case
-    return Case.from_toml_text(_text(f["config"][()]))
+    return Case.from_stored(_text(f["config"][()]), inputs.stored(f, str(path)), str(path))
 
 
 def _checks(f, case, deck: str):
@@ -343,13 +349,17 @@ def build_report(path, pdf_path=None, png_dir=None, deck: str = "ballasted") -> 
 
     # a name with a character the fonts lack (an emoji) is drawn as a box: matplotlib's warning
     # about it is not for the user (filtered for this report only)
-    with warnings.catch_warnings(), damaged_file_guard(path), open_results(path) as f:
+    import contextlib
+
+    with warnings.catch_warnings(), damaged_file_guard(path), open_results(path) as f, contextlib.ExitStack() as stack:
         warnings.filterwarnings("ignore", message=r"Glyph \d+ .* missing from font", category=UserWarning)
         try:
             f["summary/run"], f["runs"], f["config"]
         except KeyError:
             raise ConfigError("file", str(path), "a finished bridgetrain results file (with /config, /runs, /summary)") from None
-        case = _case(f)
+        from bridgetrain.inputs import using_case
+        case = _case(f, path)
+        stack.enter_context(using_case(case))     # every reader of the case: its stored input files
         figures = _figures(f, case, deck)
         if png_dir:
             Path(png_dir).mkdir(parents=True, exist_ok=True)

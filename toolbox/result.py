@@ -39,6 +39,7 @@ class Result:
     summary: dict = field(default_factory=dict)
     solver_stats: dict = field(default_factory=dict)  # steps, newton_iterations, jacobian_updates, ...
     solver_messages: list = field(default_factory=list)  # what the solver printed (kept here, never shown)
+    inputs: dict = field(default_factory=dict, repr=False)  # {parameter: (path, bytes)}: the input files (Case.inputs)
 
     def __getitem__(self, path: str) -> np.ndarray:
         return self.datasets[path].data
@@ -53,9 +54,15 @@ class Result:
         return self.status == "ok"
 
     def save(self, path) -> None:
-        """Write this run alone as a bridgetrain results file (atomically). The path is checked
-        first as the CLI's ``-o`` is (hdf5io.check_writable: .h5/.hdf5 in a writable folder, not a
-        folder, a name the file system takes, an existing file only if it is a results file):
-        ConfigError naming ``path`` otherwise, nothing written."""
-        from bridgetrain.hdf5io import check_writable, write_results
-        write_results(check_writable(path, "path"), [self], self.config_toml)
+        """Write this run alone as a bridgetrain results file (atomically), with its input files
+        (``inputs``). The path is checked first as the CLI's ``-o`` of ``run`` is
+        (hdf5io.check_writable: .h5/.hdf5 in a writable folder, not a folder, a name the file
+        system takes, an existing file only if it is a results file of one run, check_run_target)
+        and taken as every writer takes it (bridgetrain.output_lock: a file a study or run is
+        writing is refused): ConfigError naming ``path`` otherwise, nothing written."""
+        from bridgetrain.hdf5io import check_run_target, check_writable, write_results
+        from bridgetrain.output_lock import OutputLock
+        target = check_writable(path, "path")
+        with OutputLock(target, "Result.save", name="path"):
+            check_run_target(target, "path")
+            write_results(target, [self], self.config_toml)

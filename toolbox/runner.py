@@ -9,7 +9,10 @@ becomes a failed run with its message, so the study always goes on. A study may 
 its planned ones (``refine``, a speed study's peak refinement): in rounds, each validated and
 stored before the next is chosen from the stored runs, so a resume goes through the same rounds.
 
-Executors: a process pool with ``workers`` processes (default), in-process with workers = 1
+Executors: a process pool with ``workers`` processes (default: every core), at most as many as
+the study has runs and the machine has cores (make_executor says so when it caps a request), whose
+workers end with the study's process (die_with_parent: a killed study leaves no orphaned worker
+behind), in-process with workers = 1
 (then each run shows its own progress bar over simulated time; in a process pool the runs report
 their simulated-time progress through a queue to the runs bar), or a dask.distributed cluster
 (``scheduler`` = its address; dask is the optional extra ``bridgetrain[dask]``): its Client's
@@ -22,10 +25,10 @@ import os
 import time
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from bridgetrain.case import Case
 from bridgetrain.errors import ConfigError
+from bridgetrain.output_lock import OutputLock
 from bridgetrain.study_store import StudyStore
 
 log = logging.getLogger("bridgetrain")
@@ -39,12 +42,14 @@ class RunSpec:
 
 
 def execute(spec: tuple):
-    """Worker entry point: (base TOML text, RunSpec, progress) -> Result. ``progress``: False,
-    True (a bar of its own: in-process runs), or a queue receiving (name, fraction done) at
-    every 2 % of simulated time (process pools: the parent shows it on the runs bar)."""
+    """Worker entry point: (base TOML text, RunSpec, progress[, inputs]) -> Result. ``progress``:
+    False, True (a bar of its own: in-process runs), or a queue receiving (name, fraction done) at
+    every 2 % of simulated time (process pools: the parent shows it on the runs bar). ``inputs``:
+    the base case's input files (Case.inputs: the run uses the data the study checked)."""
     from bridgetrain.simulation import run
-    toml_text, run_spec, show = spec
-    case = Case.from_toml_text(toml_text).with_changes(run_spec.changes)
+    toml_text, run_spec, show = spec[:3]
+    inputs = spec[3] if len(spec) > 3 else None
+    case = Case.from_toml_text(toml_text, inputs).with_changes(run_spec.changes)
     if show is False:
         return run(case, name=run_spec.name)
     if show is not True:
@@ -64,47 +69,74 @@ def execute(spec: tuple):
         close()
 
 
-class StudyLock:
-    """One writer per study file: an exclusive OS lock (flock) on ``FILE.lock``, held while the
-    study runs and released by the OS when the process ends, however it ends. A second process
-    gets a ConfigError naming the file and the holder's PID."""
+StudyLock = OutputLock     # one writer per study file (bridgetrain.output_lock), as for every results file
 
-    def __init__(self, path):
-        self.path = Path(str(path) + ".lock")
-        self.handle = None
 
-    def __enter__(self):
-        try:
-            import fcntl
-        except ImportError:     # no flock on this platform (Windows): one writer is the user's care
-            log.warning("no OS file lock on this platform: do not run two processes on %s", str(self.path)[:-5])
-            return self
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        handle = open(self.path, "a+")
-        try:
-            fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            handle.seek(0)
-            holder = handle.read().strip() or "?"
-            handle.close()
-            raise ConfigError("-o", str(self.path)[:-5], f"a study file no other process is writing (process "
-                              f"{holder} holds {self.path.name}: wait for it to finish or stop it)") from None
-        handle.seek(0)
-        handle.truncate()
-        handle.write(str(os.getpid()))
-        handle.flush()
-        self.handle = handle
-        return self
+def die_with_parent(parent: int | None = None) -> None:
+    """A worker process (or the progress manager) of a study ends when the study's process
+    does, however it ends (issue 30 family 1: killed alone, the main process left its workers
+    idle for ever): on Linux the kernel sends it SIGKILL when its parent ends (prctl
+    PR_SET_PDEATHSIG), and everywhere a thread checks once a second that its parent is still
+    the process that started it (``parent``, its PID; None: the parent at start)."""
+    import signal
+    import sys
+    import threading
 
-    def __exit__(self, *exc):
-        if self.handle is None:
-            return False
+    if sys.platform.startswith("linux"):
         try:
-            self.path.unlink()
-        except OSError:
+            import ctypes
+            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL), 0, 0, 0)   # 1: PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
             pass
-        self.handle.close()
-        return False
+    expected = os.getppid() if parent is None else parent
+    if os.getppid() != expected:        # the parent ended before the line above
+        os._exit(1)
+
+    def watch():
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != expected:
+                os._exit(1)
+    threading.Thread(target=watch, name="bridgetrain-parent-watch", daemon=True).start()
+
+
+def _init_worker(parent: int | None) -> None:
+    """Process-pool initializer: Ctrl-C is the parent's (interrupt.ignore_in_workers), and the
+    worker ends with its parent (die_with_parent)."""
+    from bridgetrain.interrupt import ignore_in_workers
+    ignore_in_workers()
+    die_with_parent(parent)
+
+
+def _direct_parent() -> int | None:
+    """This process's PID if pool workers are its direct children (start methods fork, spawn),
+    else None (forkserver: their parent is the server)."""
+    import multiprocessing
+    return os.getpid() if multiprocessing.get_start_method() in ("fork", "spawn") else None
+
+
+def cores() -> int:
+    """The cores this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def worker_count(workers: int | None, runs: int | None = None) -> int:
+    """The worker processes of a pool: ``workers`` (None: every core), at most the cores and
+    ``runs`` (the runs to make; None: no bound), at least 1; a request it caps is logged (issue
+    30 family 1: --workers 1000 forked 1000 processes for 6 runs)."""
+    n = cores() if workers is None else workers
+    limits = [(cores(), f"{cores()} core(s) on this machine")]
+    if runs is not None:
+        limits.append((max(1, runs), f"{runs} run(s) to make"))
+    bound, why = min(limits, key=lambda lw: lw[0])
+    if n > bound:
+        if workers is not None:
+            log.info("--workers %d: %d worker process(es) are used (%s)", workers, bound, why)
+        n = bound
+    return max(1, n)
 
 
 class InlineExecutor(Executor):
@@ -120,8 +152,9 @@ class InlineExecutor(Executor):
         return fut
 
 
-def make_executor(workers: int | None, scheduler: str | None):
-    """(executor, close) for a worker count or a dask scheduler address; close() releases it."""
+def make_executor(workers: int | None, scheduler: str | None, runs: int | None = None):
+    """(executor, close) for a worker count or a dask scheduler address; close() releases it.
+    A process pool has worker_count(workers, runs) processes."""
     if scheduler:
         try:
             from dask.distributed import Client
@@ -137,9 +170,9 @@ def make_executor(workers: int | None, scheduler: str | None):
         return executor, close
     if workers is not None and workers < 1:
         raise ConfigError("--workers", workers, "an integer >= 1")
-    n = workers or os.cpu_count() or 1
-    from bridgetrain.interrupt import ignore_in_workers
-    executor = InlineExecutor() if n == 1 else ProcessPoolExecutor(max_workers=n, initializer=ignore_in_workers)
+    n = worker_count(workers, runs)
+    executor = InlineExecutor() if n == 1 else ProcessPoolExecutor(max_workers=n, initializer=_init_worker,
+                                                                   initargs=(_direct_parent(),))
     return executor, lambda: executor.shutdown(cancel_futures=True)
 
 
@@ -151,7 +184,7 @@ def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], pa
               histories: str = "all", governing_metric: str = "max_acceleration_en1990", refine=None) -> dict:
     """Run every spec not yet in the study file ``path``; returns {name: Result} of the runs done
     now, each with its status, message, summary and statistics but not its time histories (they
-    are in the file: a study's memory does not grow with its runs). ``histories`` "governing":
+    are in the file, as are its input files: a study's memory does not grow with its runs). ``histories`` "governing":
     the file keeps the time histories of the governing runs only (StudyStore).
 
     ``refine``: None, or ``refine(summary) -> [RunSpec]`` (a study's refinement hook, e.g. the
@@ -169,7 +202,9 @@ def run_study(study: str, parameters: dict, base: Case, specs: list[RunSpec], pa
     planned = _planned(base, specs)
     from bridgetrain import interrupt
 
-    with StudyLock(path), interrupt.deferred(finish_run_in_flight=True):
+    from bridgetrain.inputs import using_case
+
+    with OutputLock(path, f"study {study!r}"), interrupt.deferred(finish_run_in_flight=True), using_case(base):
         results = _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post,
                               histories, governing_metric, refine)
         if interrupt.stop_after_run():
@@ -193,7 +228,7 @@ def _is_complete(path) -> bool:
 def _planned(base: Case, specs) -> dict:
     """{run name: its resolved configuration (TOML)} (ConfigError for a bad run: nothing runs)."""
     base_text = base.toml
-    return {s.name: Case.from_toml_text(base_text).with_changes(s.changes).toml for s in specs}
+    return {s.name: Case.from_toml_text(base_text, base.inputs).with_changes(s.changes).toml for s in specs}
 
 
 def _run_locked(study, parameters, base, specs, path, planned, executor, workers, scheduler, progress, post,
@@ -202,7 +237,7 @@ def _run_locked(study, parameters, base, specs, path, planned, executor, workers
 
     names = [s.name for s in specs]
     store = StudyStore(path, study, parameters, base.toml, names, {s.name: s.label for s in specs}, planned,
-                       histories, governing_metric)
+                       histories, governing_metric, inputs=base.inputs)
     complete = store.check()
     store.start()
     done = store.finished()
@@ -210,8 +245,8 @@ def _run_locked(study, parameters, base, specs, path, planned, executor, workers
     if done:
         log.info("%s: %d of %d runs already in %s, %d to run", study, len(done), len(specs), path, len(todo))
     close = None
-    if executor is None:
-        executor, close = make_executor(workers, scheduler)
+    if executor is None:    # a refining study sizes its pool by its planned runs (its rounds come later)
+        executor, close = make_executor(workers, scheduler, len(todo) if refine is None or complete else len(specs))
     inline = isinstance(executor, InlineExecutor)
     bar = _progress_bar(len(specs), len(specs) - len(todo), progress, study)
     watcher = _RunWatcher(bar) if progress and isinstance(executor, ProcessPoolExecutor) else None
@@ -243,7 +278,7 @@ def _run_locked(study, parameters, base, specs, path, planned, executor, workers
         # held histories; run them again (in this process: a few runs) to store them
         missing = set() if interrupt.stop_after_run() else set(store.missing_histories())
         for s in (s for s in every if s.name in missing):
-            res, exc = _outcome(lambda s=s: execute((base.toml, s, False)))
+            res, exc = _outcome(lambda s=s: execute(_work(base, s, False)))
             if exc is None and res.ok:
                 store.add_histories(res)
             else:
@@ -276,7 +311,7 @@ class _Batch:
         if not todo or interrupt.stop_after_run():
             return
         if self.inline:   # one run at a time, each on disk before the next starts; Ctrl-C: none after
-            finished = ((s, _outcome(lambda s=s: execute((base.toml, s, show))))
+            finished = ((s, _outcome(lambda s=s: execute(_work(base, s, show))))
                         for s in todo if not interrupt.stop_after_run())
         else:
             finished = self._pool(todo)
@@ -284,7 +319,7 @@ class _Batch:
             if exc is not None:  # a worker died or raised outside the simulation
                 res = _failed(base, s, exc)
             self.store.add(res)
-            self.results[res.name] = replace(res, datasets={})
+            self.results[res.name] = replace(res, datasets={}, inputs={})    # both are in the file
             if res.status != "ok":
                 log.warning("run %s failed: %s", res.name, res.message)
             if self.watcher:
@@ -305,12 +340,18 @@ class _Batch:
         while waiting or running:
             while waiting and len(running) < slots and not interrupt.stop_after_run():
                 s = waiting.pop(0)
-                running[self.executor.submit(execute, (self.base.toml, s, self.show))] = s
+                running[self.executor.submit(execute, _work(self.base, s, self.show))] = s
             if not running:
                 return
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for fut in done:
                 yield running.pop(fut), _outcome(fut.result)
+
+
+def _work(base: Case, spec: RunSpec, show) -> tuple:
+    """The argument of ``execute``: (base TOML, spec, progress), and the base case's input files
+    when it has any."""
+    return (base.toml, spec, show) + ((base.inputs,) if base.inputs else ())
 
 
 def _outcome(call):
@@ -325,7 +366,8 @@ def _failed(base: Case, spec: RunSpec, exc: Exception):
     from bridgetrain.result import Result
     case = base.with_changes(spec.changes)
     r = Result(spec.name, case.toml, case.speed, status="failed",
-               message=f"worker error: {type(exc).__name__}: {exc} (at {time.strftime('%Y-%m-%d %H:%M:%S')})")
+               message=f"worker error: {type(exc).__name__}: {exc} (at {time.strftime('%Y-%m-%d %H:%M:%S')})",
+               inputs=dict(case.inputs))
     return r
 
 
@@ -333,9 +375,10 @@ class _RunWatcher:
     """Shows the simulated-time progress of the runs in the workers on the runs bar's postfix."""
 
     def __init__(self, bar):
-        import multiprocessing
         import threading
-        self.manager = multiprocessing.Manager()
+        from multiprocessing.managers import SyncManager
+        self.manager = SyncManager()        # its server process ends with this one (die_with_parent)
+        self.manager.start(die_with_parent, (os.getpid(),))
         self.queue = self.manager.Queue()
         self.bar, self.active, self.running = bar, {}, True
         self.thread = threading.Thread(target=self._loop, daemon=True)

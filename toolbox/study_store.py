@@ -5,6 +5,9 @@ reads study files):
     /                  attrs format, format_version, versions, created, complete, study (name),
                        study_parameters (JSON), fingerprint (of study, parameters, config, runs)
     /config            the study's base configuration (TOML); each run has its own under /runs
+    /inputs/           the input files of the base configuration (bridgetrain.inputs); each run has
+                       its own under /runs/<name>/inputs (in the complete file a hard link to the
+                       base's where they are the same data: stored once)
     /runs/<name>/      the runs; each also has attrs label (e.g. "linear"/"nonlinear")
     /summary/          run, label, status, speed and every metric, one entry per finished run
 
@@ -37,6 +40,7 @@ import h5py
 import numpy as np
 
 from bridgetrain.errors import ConfigError
+from bridgetrain.inputs import GROUP as INPUTS, write as write_inputs
 from bridgetrain.hdf5io import (FORMAT, SUMMARY_ONLY, reattach_dimensions, summary_text_columns, summary_units,
                                 write_header, write_results,
                                 write_series, write_summary)
@@ -58,11 +62,15 @@ class StudyStore:
     """The study file at ``path`` for runs named in ``order`` with labels."""
 
     def __init__(self, path, study: str, parameters: dict, config_text: str, order: list[str], labels: dict,
-                 planned: dict | None = None, histories: str = "all", governing_metric: str = "max_acceleration_en1990"):
+                 planned: dict | None = None, histories: str = "all", governing_metric: str = "max_acceleration_en1990",
+                 inputs: dict | None = None):
         """``planned``: {run name: its resolved configuration (TOML)}; a run file left in the run
         folder is reused only when its stored configuration is the planned one. ``histories``:
         "all" keeps every run's time histories; "governing" those of the governing runs only
-        (``governing_runs``), the others keep their summary, configuration and attributes."""
+        (``governing_runs``), the others keep their summary, configuration and attributes.
+        ``inputs`` {parameter: (path, bytes)}: the base configuration's input files (Case.inputs),
+        stored under /inputs and part of the fingerprint (a file resumed with other data in its
+        input files is refused)."""
         self.histories, self.governing_metric = check_histories(histories), governing_metric
         self._cache: dict = {}      # run name -> (summary row, histories kept), read once per file
         self._held: dict = {}       # governing runs of this session whose histories are written at finish
@@ -73,7 +81,11 @@ class StudyStore:
         self.study, self.parameters, self.config_text = study, parameters, config_text
         self.order, self.labels = list(order), dict(labels)
         self._names = set(self.order)
-        blob = json.dumps([study, parameters, config_text, self.order], sort_keys=True, default=str)
+        self.inputs = dict(inputs or {})
+        from bridgetrain.inputs import sha256
+        data = [[p, path, sha256(b)] for p, (path, b) in sorted(self.inputs.items())]
+        blob = json.dumps([study, parameters, config_text, self.order] + ([data] if data else []), sort_keys=True,
+                          default=str)
         self.fingerprint = hashlib.sha256(blob.encode()).hexdigest()[:16]
 
     # --- what is done ------------------------------------------------------------
@@ -89,7 +101,7 @@ class StudyStore:
             raise ConfigError("-o", str(self.path), "a new file or a readable study file of this study") from None
         if fmt != FORMAT or fp != self.fingerprint:
             raise ConfigError("-o", str(self.path), "a new file, or the file of this same study to resume it "
-                              f"(it holds {name!r} with other parameters or runs)")
+                              f"(it holds {name!r} with other parameters or runs, or other data in its input files)")
         return complete
 
     def start(self) -> None:
@@ -182,12 +194,15 @@ class StudyStore:
         partial = path.with_name(path.name + ".partial")
         with h5py.File(path, "r") as src, h5py.File(partial, "w") as dst:
             dst.attrs.update(src.attrs)
-            for key in ("config", "summary"):
-                src.copy(src[key], dst)
+            for key in ("config", "summary", "inputs"):
+                if key in src:
+                    src.copy(src[key], dst)
             run = dst.create_group("runs").create_group(name)
             run.attrs.update(src["runs"][name].attrs)
             run.attrs["histories"] = SUMMARY_ONLY
-            src.copy(src["runs"][name]["config"], run)
+            for key in ("config", "inputs"):
+                if key in src["runs"][name]:
+                    src.copy(src["runs"][name][key], run)
         os.replace(partial, path)
         self._cache[name] = (self._cache[name][0], False)
 
@@ -305,11 +320,12 @@ class StudyStore:
             a["runs_planned"] = len(self.order)     # the plan's and the runs added so far
             cfg = f.create_dataset("config", data=self.config_text, dtype=_STR)
             cfg.attrs.update(units="", description="the study's base configuration (TOML)")
+            write_inputs(f, self.inputs)
             g = f.create_group("runs")
             for name, path in runs:
                 if copy:
                     with h5py.File(path, "r") as src:
-                        src.copy(src["runs"][name], g, name=name)
+                        _copy_run(src["runs"][name], g, name, f)
                     reattach_dimensions(g[name])
                     g[name].attrs["label"] = self.labels.get(name, "")
                 else:
@@ -319,3 +335,23 @@ class StudyStore:
                 write_series(f, f"study/{key}", series)
         os.replace(partial, self.path)
         self._last_index = time.monotonic()
+
+
+def _copy_run(src, runs, name: str, file) -> None:
+    """Copy run group ``src`` into ``runs`` as ``name``; its input files that are the base
+    configuration's (/inputs, the same SHA-256) become hard links to those, stored once."""
+    dst = runs.create_group(name)
+    dst.attrs.update(src.attrs)
+    for key in src:
+        if key != INPUTS:
+            src.copy(src[key], dst, name=key)
+    if INPUTS not in src:
+        return
+    mine = dst.create_group(INPUTS)
+    mine.attrs.update(src[INPUTS].attrs)
+    base = file[INPUTS] if INPUTS in file else {}
+    for key, ds in src[INPUTS].items():
+        if key in base and base[key].attrs.get("sha256") == ds.attrs.get("sha256"):
+            mine[key] = base[key]       # a hard link: the data once in the file
+        else:
+            src.copy(ds, mine, name=key)

@@ -77,6 +77,11 @@ def parse_speeds_kmh(text: str) -> np.ndarray:
     n = int(np.floor((stop - start) / step + 1e-9)) + 1
     if n > 10000:
         raise ConfigError("--speeds", text, "at most 10000 speeds")
+    from bridgetrain.config import SCHEMA
+    speed = SCHEMA["motion"]["speed"]     # the runs' motion.speed: its range in the flag's unit
+    if stop / 3.6 > speed.high:
+        raise ConfigError("--speeds", text, f"START:STOP:STEP in km/h with every speed > {speed.low * 3.6:g} and <= "
+                          f"{speed.high * 3.6:g} km/h (motion.speed <= {speed.high:g} m/s; STOP = {stop:g} km/h)")
     return speed_grid(start / 3.6, stop / 3.6, step / 3.6)
 
 

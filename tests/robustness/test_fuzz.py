@@ -137,3 +137,67 @@ def test_damaged_files_exit_0_or_2(tmp_path_factory, good, data):
             assert sorted(p.name for p in folder.iterdir()) == before
         elif argv[0] == "run":
             (folder / "again.h5").unlink()
+
+
+# --- locomotive files (issue 30, family 7): every value through the schema, never a traceback ------------
+def _locomotive_template() -> dict:
+    from bridgetrain.models.locomotive import TEMPLATE, _folder
+    return tomllib.loads(_folder().joinpath(TEMPLATE + ".toml").read_text(encoding="utf-8"))
+
+
+LOCO = _locomotive_template()
+LOCO_KEYS = [(table, key) for table, keys in LOCO.items() if table != "meta" for key in keys]
+FACTORS = [0.0, -1.0, 1e-9, 1e-3, 0.1, 0.5, 0.99, 1.01, 1.5, 2.0, 10.0, 1e3, 1e9, 1e300]
+FILE_ODD = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**12, 10**12), st.booleans(),
+                     UNICODE, st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=7), st.just([]),
+                     st.just({}), st.none())     # None: the key left out
+
+
+def _number_near(value):
+    return st.one_of(st.sampled_from(FACTORS).map(lambda f: value * f), st.sampled_from(FACTORS).map(lambda f: f),
+                     FILE_ODD)
+
+
+@st.composite
+def locomotive_files(draw) -> dict:
+    import copy
+    data = copy.deepcopy(LOCO)
+    for _ in range(draw(st.integers(1, 3))):
+        table, key = draw(st.sampled_from(LOCO_KEYS))
+        value = LOCO[table][key]
+        if isinstance(value, list) and draw(st.booleans()):
+            new = list(data[table][key]) if isinstance(data[table].get(key), list) else list(value)
+            i = draw(st.integers(0, len(value) - 1))
+            new[i] = draw(_number_near(value[i]))
+        elif isinstance(value, (int, float)):
+            new = draw(_number_near(value))
+        else:
+            new = draw(FILE_ODD)
+        data[table][key] = new
+    if draw(st.integers(0, 9)) == 0:            # now and then a table left out or a stray one
+        data.pop(draw(st.sampled_from(sorted(data))))
+    return data
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=locomotive_files())
+def test_any_locomotive_file_checks_cleanly_or_is_refused(tmp_path_factory, data):
+    from bridgetrain.config import to_toml
+    path = tmp_path_factory.mktemp("loco") / "loco.toml"
+    try:
+        text = to_toml(data)
+    except (TypeError, ValueError):         # a value TOML cannot hold (a lone surrogate): not a file
+        return
+    path.write_text(text, encoding="utf-8")
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(["check", "--set", 'train.kind="freight"', "--set", "train.wagons=1",
+                     "--set", f"train.locomotive={bt.config.toml_string(str(path))}"])   # a traceback raises here
+    if code == 2:
+        message = err.getvalue().strip()
+        assert message.startswith("bridgetrain: error: ") and len(message.splitlines()) == 1, message
+        return
+    assert code == 0, err.getvalue()
+    case = bt.Case.from_dict(tomllib.loads(out.getvalue()))
+    x = case.axle_positions
+    assert np.all(np.diff(x) > 0) and np.all(np.isfinite(case.axle_loads))   # no overlapping axles

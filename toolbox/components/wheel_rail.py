@@ -109,7 +109,14 @@ class WheelRailContact(Component):
         train_length = float(np.asarray(self.case.axle_positions, float)[-1]) + 30.0
         x0 = self.case.config["motion"]["start_position"] - train_length - 20.0
         x1 = max(float(self.case.motion.position(self.case.end_time())), self.length + train_length) + 20.0
-        self.irregularity = for_case(self.case.config, (x0, x1))
+        config, track = self.case.config, self.case.config["track"]
+        if track["irregularity"] == "file":    # the case's data of the track file (bridgetrain.inputs)
+            from bridgetrain.inputs import read_with
+            self.irregularity = read_with(lambda p: for_case({**config, "track": {**track, "irregularity_file": p}},
+                                                             (x0, x1)), track["irregularity_file"],
+                                          "track.irregularity_file")
+        else:
+            self.irregularity = for_case(config, (x0, x1))
         self.rail_slope = self.wheel_rows = None
         self.seg_bodies = np.array(getattr(span.handles, "bodies", ()), dtype=int)
         self.ground = int(span.handles.ground)

@@ -2,6 +2,8 @@
 small valid results file to damage."""
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import subprocess
 import sys
@@ -76,3 +78,21 @@ def damage(path: Path, how: str) -> None:
             del f["config"]
         else:
             raise ValueError(how)
+
+
+def in_process(*argv) -> tuple[int, str]:
+    """(exit code, stderr) of ``bridgetrain ARGV`` in this process (a traceback would raise here)."""
+    from bridgetrain.cli import main
+    err = io.StringIO()
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+        code = main([str(a) for a in argv])
+    return code, err.getvalue()
+
+
+def refused(code, err, *words):
+    """Exit 2 with one ``bridgetrain: error:`` line on stderr naming ``words``, no traceback."""
+    assert code == 2, (code, err)
+    assert "Traceback" not in err
+    assert err.strip().startswith("bridgetrain: error:") and len(err.strip().splitlines()) == 1, err
+    for w in words:
+        assert w in err, (w, err)

@@ -4,8 +4,6 @@ allowed (exit 2 from the CLI, no traceback, nothing written) and comes before an
 the CLI tests replace the simulation by a function that fails the test if it is called."""
 from __future__ import annotations
 
-import contextlib
-import io
 import os
 import time
 import tomllib
@@ -16,10 +14,10 @@ import pytest
 
 import bridgetrain as bt
 from bridgetrain import config as cfg
-from bridgetrain.cli import main
 from bridgetrain.errors import ConfigError, ParameterError
 from bridgetrain.result import Result
 from tests.robustness.helpers import MOVING_FORCES
+from tests.robustness.helpers import in_process as cli, refused
 
 FAST = {"train": {"kind": "moving-forces"}, "nonlinear": {"friction": False, "clearances": False}}
 
@@ -27,33 +25,6 @@ FAST = {"train": {"kind": "moving-forces"}, "nonlinear": {"friction": False, "cl
 def fast(**sections) -> dict:
     """The moving-force case with ``sections`` ({section: {key: value}}) on top."""
     return cfg.merge(FAST, sections)
-
-
-def cli(*argv) -> tuple[int, str]:
-    """(exit code, stderr) of ``bridgetrain ARGV`` in this process (a traceback would raise here)."""
-    err = io.StringIO()
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
-        code = main([str(a) for a in argv])
-    return code, err.getvalue()
-
-
-def refused(code, err, *words):
-    assert code == 2, (code, err)
-    assert "Traceback" not in err
-    assert err.strip().startswith("bridgetrain: error:") and len(err.strip().splitlines()) == 1, err
-    for w in words:
-        assert w in err, (w, err)
-
-
-@pytest.fixture
-def no_simulation(monkeypatch):
-    """Any simulation started fails the test: a refusal must come before it."""
-    import bridgetrain.simulation
-
-    def forbidden(*args, **kwargs):
-        raise AssertionError("a simulation was started before the input was refused")
-
-    monkeypatch.setattr(bridgetrain.simulation, "run", forbidden)
 
 
 def fake_result(case: bt.Case, name: str = "run") -> Result:

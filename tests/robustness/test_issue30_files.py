@@ -31,41 +31,14 @@ import pytest
 
 import bridgetrain as bt
 from bridgetrain import inputs, runner
-from bridgetrain.cli import main
 from bridgetrain.errors import ConfigError
 from bridgetrain.hdf5io import write_results
 from bridgetrain.output_lock import OutputLock
 from tests.robustness.helpers import MOVING_FORCES
+from tests.robustness.helpers import in_process as cli, refused
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 TIMEOUT = 300          # s, the longest wait for another process (a loaded CI machine)
-
-
-def cli(*argv) -> tuple[int, str]:
-    """(exit code, stderr) of ``bridgetrain ARGV`` in this process (a traceback would raise here)."""
-    err = io.StringIO()
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
-        code = main([str(a) for a in argv])
-    return code, err.getvalue()
-
-
-def refused(code, err, *words):
-    assert code == 2, (code, err)
-    assert "Traceback" not in err
-    assert err.strip().startswith("bridgetrain: error:") and len(err.strip().splitlines()) == 1, err
-    for w in words:
-        assert w in err, (w, err)
-
-
-@pytest.fixture
-def no_simulation(monkeypatch):
-    """Any simulation started fails the test: a refusal must come before it."""
-    import bridgetrain.simulation
-
-    def forbidden(*args, **kwargs):
-        raise AssertionError("a simulation was started before the input was refused")
-
-    monkeypatch.setattr(bridgetrain.simulation, "run", forbidden)
 
 
 def wait_for(condition, what: str, timeout: float = TIMEOUT) -> None:

@@ -8,8 +8,6 @@ and what is allowed (exit 2 from the CLI, one line, no traceback, nothing writte
 replace the simulation by a function that fails the test if it is called."""
 from __future__ import annotations
 
-import contextlib
-import io
 import re
 import warnings
 from importlib import resources
@@ -18,41 +16,14 @@ import numpy as np
 import pytest
 
 import bridgetrain as bt
-from bridgetrain.cli import main
 from bridgetrain.config import toml_string
 from bridgetrain.errors import ConfigError
+from tests.robustness.helpers import in_process as cli, refused
 
 LOCO_TEXT = resources.files("bridgetrain.models").joinpath("data", "locomotives", "2ES6.toml").read_text(encoding="utf-8")
 WAGON_TEXT = resources.files("bridgetrain.models").joinpath("data", "wagons", "12-132-loaded.toml").read_text(
     encoding="utf-8")
 HEADER = "x, z_left, z_right, y_left, y_right"
-
-
-def cli(*argv) -> tuple[int, str]:
-    """(exit code, stderr) of ``bridgetrain ARGV`` in this process (a traceback would raise here)."""
-    err = io.StringIO()
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
-        code = main([str(a) for a in argv])
-    return code, err.getvalue()
-
-
-def refused(code, err, *words):
-    assert code == 2, (code, err)
-    assert "Traceback" not in err
-    assert err.strip().startswith("bridgetrain: error:") and len(err.strip().splitlines()) == 1, err
-    for w in words:
-        assert w in err, (w, err)
-
-
-@pytest.fixture
-def no_simulation(monkeypatch):
-    """Any simulation started fails the test: a refusal must come before it."""
-    import bridgetrain.simulation
-
-    def forbidden(*args, **kwargs):
-        raise AssertionError("a simulation was started before the input was refused")
-
-    monkeypatch.setattr(bridgetrain.simulation, "run", forbidden)
 
 
 def edited(text: str, changes: dict) -> str:

@@ -39,6 +39,19 @@ def _finished_before_kill(runs_dir: Path) -> dict:
     return out
 
 
+def _resumed_without_loss(out, before: dict, tmp_path, runs_dir) -> None:
+    """The resumed study is complete with its 6 runs, once each, all ok; the runs finished before
+    the kill were kept (same finish time), and nothing is left over."""
+    with h5py.File(out, "r") as f:
+        assert f.attrs["complete"]
+        names = list(f["summary/run"].asstr()[()])
+        assert len(names) == len(set(names)) == 6 and set(f["runs"]) == set(names)
+        assert all(f["runs"][n].attrs["status"] == "ok" for n in names)
+        for run, finished_at in before.items():   # the runs done before the kill were kept, not redone
+            assert f["runs"][run].attrs["finished_at"] == finished_at
+    assert not list(tmp_path.glob("*.partial")) and not runs_dir.exists()
+
+
 @pytest.mark.parametrize("name", list(COMMANDS))
 def test_study_killed_while_runs_remain_then_resumed(tmp_path, name):
     rng = random.Random(f"kill-{name}")
@@ -59,14 +72,7 @@ def test_study_killed_while_runs_remain_then_resumed(tmp_path, name):
     done = subprocess.run(args, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
     assert "Traceback" not in done.stderr
-    with h5py.File(out, "r") as f:
-        assert f.attrs["complete"]
-        names = list(f["summary/run"].asstr()[()])
-        assert len(names) == len(set(names)) == 6 and set(f["runs"]) == set(names)
-        assert all(f["runs"][n].attrs["status"] == "ok" for n in names)
-        for run, finished_at in before.items():   # the runs done before the kill were kept, not redone
-            assert f["runs"][run].attrs["finished_at"] == finished_at
-    assert not list(tmp_path.glob("*.partial")) and not runs_dir.exists()
+    _resumed_without_loss(out, before, tmp_path, runs_dir)
 
 
 @pytest.mark.parametrize("seed", [1, 2])
@@ -137,11 +143,4 @@ def test_pool_study_with_only_its_main_process_killed_leaves_no_orphan_and_resum
         for pid in workers:
             with contextlib.suppress(OSError):
                 os.kill(pid, signal.SIGKILL)
-    with h5py.File(out, "r") as f:
-        assert f.attrs["complete"]
-        names = list(f["summary/run"].asstr()[()])
-        assert len(names) == len(set(names)) == 6 and set(f["runs"]) == set(names)
-        assert all(f["runs"][n].attrs["status"] == "ok" for n in names)
-        for run, finished_at in before.items():   # the runs done before the kill were kept, not redone
-            assert f["runs"][run].attrs["finished_at"] == finished_at
-    assert not list(tmp_path.glob("*.partial")) and not runs_dir.exists()
+    _resumed_without_loss(out, before, tmp_path, runs_dir)

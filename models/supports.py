@@ -28,6 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bridgetrain.nonlinear.contact_compliance import in_series
+
 FREE = None  # an axis the bearing does not restrain
 
 
@@ -44,13 +46,6 @@ class Bearing:
     z: float
     axes: tuple
     sliding: bool = False
-
-
-def in_series(*stiffnesses: float) -> float:
-    """Stiffness [N/m] of springs in series, 0 meaning rigid: 1 / sum(1 / k) over the elastic
-    ones; 0 (rigid) if none is elastic."""
-    elastic = [float(k) for k in stiffnesses if k > 0]
-    return 1.0 / sum(1.0 / k for k in elastic) if elastic else 0.0
 
 
 def sticking_stiffness(p, sliding_on_line: int) -> float:

@@ -25,8 +25,11 @@ G_STEEL = E_STEEL / (2.0 * (1.0 + NU_STEEL))   # Pa
 
 
 def in_series(*stiffnesses: float) -> float:
-    """Stiffness of springs in series [N/m or N m/rad]: 1 / sum(1 / k); every k > 0."""
-    return 1.0 / sum(1.0 / float(k) for k in stiffnesses)
+    """Stiffness of springs in series [N/m or N m/rad]: 1 / sum(1 / k) over the elastic ones
+    (k > 0); k = 0 stands for a rigid part (left out), and 0 (rigid) is returned if none is
+    elastic."""
+    elastic = [float(k) for k in stiffnesses if k > 0]
+    return 1.0 / sum(1.0 / k for k in elastic) if elastic else 0.0
 
 
 def equivalent_radius(area: float) -> float:

@@ -103,7 +103,7 @@ class Vehicles(Component):
                 continue
             m0, m1 = self.frames(system, c.body0, c.body1, c.position)
             self.connections.append(Connection(c, system.add_spring_damper(m0, m1, np.diag(c.stiffness),
-                                                                           np.diag(c.damping))))
+                                                                           np.diag(c.damping), small_rotations=True)))
         self.connection_of = {c.spec.name: c.index for c in self.connections}
         ctx.parts["vehicles"] = self
 

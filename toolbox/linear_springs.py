@@ -1,0 +1,153 @@
+"""The fixed 6-DOF spring-dampers between rigid-body frames as one sparse linear element.
+
+Every spring-damper whose matrices and frames stay fixed during the run (the span's links and
+dampers, the vehicles' suspension, centre plate and side-bearer springs) acts with its law
+linearised at the reference configuration (every node at its reference position, identity
+rotation; the two frames of a spring-damper at one point there):
+
+    w_k = C_k q = (u_b + theta_b x l_b - u_a - theta_a x l_a,  theta_b - theta_a)      (6,)
+    f_k = K_k w_k + D_k C_k q_t        (force [N], torque [N m], reference = frame-0 axes)
+
+(u, theta: translation [m] and Tait-Bryan angles [rad] of the nodes of bodies a and b, l the
+frames' local points [m]), and on the coordinates as -C_k^T f_k. The system gets the constant
+sparse K = sum_k C_k^T K_k C_k and D = sum_k C_k^T D_k C_k (Exudyn ObjectGenericODE2, one item).
+
+Against Exudyn's ObjectConnectorRigidBodySpringDamper (force in frame-0 axes as they rotate,
+Tait-Bryan angles of the relative rotation, arms A l): equal to first order in the rotations.
+Left out is what is second order: the turning of a preloaded spring's force with frame 0
+(|f| theta: 100 N of a 100 kN suspension load at 1 mrad) and the arms' shortening (|K| |l|
+theta^2 / 2, which the connector turns into a spurious axial force of the span's links: 2.9 kN
+at the default span's bearings under dead load, none here, as in beam theory). The rotations
+of every body here are below 0.01 rad (the wheelsets' spin is a creepage, not a rotation).
+
+Why one item (issue 29): 230 spring-damper items of R1 cost Exudyn 0.7 us each per residual
+and 5.7 us each per Jacobian; one sparse matrix-vector product costs less than a third of it,
+measured in bench/bench_linear_springs.py. Pure numpy/scipy: toolbox/system.py builds the item.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+
+
+@dataclass
+class FrameOnNode:
+    """A body frame as the linear law sees it: the body's node (None: the ground), the frame's
+    local point [m] in body axes and its reference position [m] (global)."""
+
+    node: int | None
+    local: np.ndarray
+    reference: np.ndarray
+
+
+def _arm_block(local: np.ndarray) -> np.ndarray:
+    """(6, 6) B with (displacement, rotation) of a frame = B (u, theta) of its node for small
+    rotations: displacement u + theta x l = u - [l]x theta."""
+    x, y, z = (float(c) for c in local)
+    b = np.eye(6)
+    b[0:3, 3:6] = -np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    return b
+
+
+class LinearSprings:
+    """The table of linear spring-dampers of a system (module docstring): each has two frames
+    (FrameOnNode) and its stiffness K and damping D (6, 6) [N/m, N/rad, N m/m, N m/rad and per
+    second]; ``index`` is its position in the table."""
+
+    def __init__(self):
+        self.frames: list[tuple[FrameOnNode, FrameOnNode]] = []
+        self.stiffness: list[np.ndarray] = []
+        self.damping: list[np.ndarray] = []
+        self.maps = None            # (C, K C, D C) over the ODE2 vector, made by ``operators``
+
+    def __len__(self) -> int:
+        return len(self.frames)
+
+    def add(self, frame0: FrameOnNode, frame1: FrameOnNode, stiffness, damping) -> int:
+        """A spring-damper between two frames at one reference point (within 1e-9 m); its index."""
+        gap = float(np.linalg.norm(np.subtract(frame1.reference, frame0.reference)))
+        if gap > 1e-9:
+            raise ValueError(f"a linear spring-damper's frames are {gap:.3g} m apart at the reference "
+                             "configuration (they must coincide; use a connector for a spring of finite length)")
+        self.frames.append((frame0, frame1))
+        self.stiffness.append(np.array(stiffness, dtype=float).reshape(6, 6))
+        self.damping.append(np.array(damping, dtype=float).reshape(6, 6))
+        self.maps = None
+        return len(self.frames) - 1
+
+    def set_matrices(self, index: int, stiffness=None, damping=None) -> None:
+        """New K and/or D (6, 6) of spring-damper ``index``."""
+        if stiffness is not None:
+            self.stiffness[index] = np.array(stiffness, dtype=float).reshape(6, 6)
+        if damping is not None:
+            self.damping[index] = np.array(damping, dtype=float).reshape(6, 6)
+        self.maps = None
+
+    def nodes(self) -> list[int]:
+        """The nodes the spring-dampers act on, in order of first use."""
+        seen: dict[int, None] = {}
+        for pair in self.frames:
+            for f in pair:
+                if f.node is not None:
+                    seen.setdefault(int(f.node), None)
+        return list(seen)
+
+    def coupling(self, column_of: dict[int, int], size: int) -> sparse.csr_matrix:
+        """C (6 n_springs, size): every spring-damper's w_k = C_k q over a coordinate vector in
+        which node n's six coordinates start at ``column_of[n]``."""
+        rows, cols, vals = [], [], []
+        for k, pair in enumerate(self.frames):
+            for frame, sign in zip(pair, (-1.0, 1.0)):
+                if frame.node is None:
+                    continue
+                b = sign * _arm_block(frame.local)
+                r, c = np.nonzero(b)
+                rows.append(6 * k + r)
+                cols.append(column_of[int(frame.node)] + c)
+                vals.append(b[r, c])
+        if not rows:
+            return sparse.csr_matrix((6 * len(self.frames), size))
+        return sparse.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                                 shape=(6 * len(self.frames), size))
+
+    def block_matrices(self) -> tuple[sparse.csr_matrix, sparse.csr_matrix]:
+        """(blockdiag K_k, blockdiag D_k) (6 n_springs, 6 n_springs)."""
+        return sparse.block_diag(self.stiffness, format="csr"), sparse.block_diag(self.damping, format="csr")
+
+    def system_matrices(self) -> tuple[list[int], sparse.csr_matrix, sparse.csr_matrix]:
+        """(nodes, K, D): the stiffness and damping (6 n_nodes, 6 n_nodes) over the nodes'
+        coordinates in the order of ``nodes`` (six per node), K = C^T blockdiag(K_k) C."""
+        nodes = self.nodes()
+        c = self.coupling({n: 6 * i for i, n in enumerate(nodes)}, 6 * len(nodes))
+        kb, db = self.block_matrices()
+        k, d = (c.T @ kb @ c).tocsr(), (c.T @ db @ c).tocsr()
+        k.eliminate_zeros()
+        d.eliminate_zeros()
+        return nodes, k, d
+
+    def operators(self, index_of_node: dict[int, int], n_ode2: int):
+        """(C, K C, D C) over the system's ODE2 vector (node n's coordinates from
+        ``index_of_node[n]``), kept until the table changes."""
+        if self.maps is None:
+            c = self.coupling(index_of_node, n_ode2)
+            kb, db = self.block_matrices()
+            self.maps = (c, (kb @ c).tocsr(), (db @ c).tocsr())
+        return self.maps
+
+    def forces(self, indices, q, v, index_of_node: dict[int, int]) -> np.ndarray:
+        """(n, len(indices), 6) force [N] and torque [N m] f_k = K_k C_k q + D_k C_k q_t of the
+        spring-dampers ``indices`` at the states q, v (n, n_ode2)."""
+        q, v = np.atleast_2d(q), np.atleast_2d(v)
+        _c, kc, dc = self.operators(index_of_node, q.shape[1])
+        rows = (6 * np.asarray(indices, dtype=int)[:, None] + np.arange(6)).ravel()
+        f = (kc[rows] @ q.T + dc[rows] @ v.T).T
+        return np.asarray(f).reshape(q.shape[0], len(rows) // 6, 6)
+
+    def relative_motion(self, indices, q, index_of_node: dict[int, int]) -> np.ndarray:
+        """(n, len(indices), 6) w_k = C_k q (or its rate, given velocities) of ``indices``."""
+        q = np.atleast_2d(q)
+        c, _kc, _dc = self.operators(index_of_node, q.shape[1])
+        rows = (6 * np.asarray(indices, dtype=int)[:, None] + np.arange(6)).ravel()
+        return np.asarray((c[rows] @ q.T).T).reshape(q.shape[0], len(rows) // 6, 6)

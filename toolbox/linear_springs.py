@@ -61,6 +61,7 @@ class LinearSprings:
         self.stiffness: list[np.ndarray] = []
         self.damping: list[np.ndarray] = []
         self.maps = None            # (C, K C, D C) over the ODE2 vector, made by ``operators``
+        self._forces_of = None      # (q, v, forces of all) of the last ``forces`` call
 
     def __len__(self) -> int:
         return len(self.frames)
@@ -74,7 +75,7 @@ class LinearSprings:
         self.frames.append((frame0, frame1))
         self.stiffness.append(np.array(stiffness, dtype=float).reshape(6, 6))
         self.damping.append(np.array(damping, dtype=float).reshape(6, 6))
-        self.maps = None
+        self.maps = self._forces_of = None
         return len(self.frames) - 1
 
     def set_matrices(self, index: int, stiffness=None, damping=None) -> None:
@@ -83,7 +84,7 @@ class LinearSprings:
             self.stiffness[index] = np.array(stiffness, dtype=float).reshape(6, 6)
         if damping is not None:
             self.damping[index] = np.array(damping, dtype=float).reshape(6, 6)
-        self.maps = None
+        self.maps = self._forces_of = None
 
     def nodes(self) -> list[int]:
         """The nodes the spring-dampers act on, in order of first use."""
@@ -138,16 +139,12 @@ class LinearSprings:
 
     def forces(self, indices, q, v, index_of_node: dict[int, int]) -> np.ndarray:
         """(n, len(indices), 6) force [N] and torque [N m] f_k = K_k C_k q + D_k C_k q_t of the
-        spring-dampers ``indices`` at the states q, v (n, n_ode2)."""
+        spring-dampers ``indices`` at the states q, v (n, n_ode2); every spring-damper's is
+        computed once per pair of state arrays (a history's outputs ask for each in turn)."""
         q, v = np.atleast_2d(q), np.atleast_2d(v)
-        _c, kc, dc = self.operators(index_of_node, q.shape[1])
-        rows = (6 * np.asarray(indices, dtype=int)[:, None] + np.arange(6)).ravel()
-        f = (kc[rows] @ q.T + dc[rows] @ v.T).T
-        return np.asarray(f).reshape(q.shape[0], len(rows) // 6, 6)
-
-    def relative_motion(self, indices, q, index_of_node: dict[int, int]) -> np.ndarray:
-        """(n, len(indices), 6) w_k = C_k q (or its rate, given velocities) of ``indices``."""
-        q = np.atleast_2d(q)
-        c, _kc, _dc = self.operators(index_of_node, q.shape[1])
-        rows = (6 * np.asarray(indices, dtype=int)[:, None] + np.arange(6)).ravel()
-        return np.asarray((c[rows] @ q.T).T).reshape(q.shape[0], len(rows) // 6, 6)
+        cached = self._forces_of
+        if cached is None or cached[0] is not q or cached[1] is not v:
+            _c, kc, dc = self.operators(index_of_node, q.shape[1])
+            every = np.ascontiguousarray((kc @ np.ascontiguousarray(q.T) + dc @ np.ascontiguousarray(v.T)).T)
+            cached = self._forces_of = (q, v, every.reshape(q.shape[0], len(self), 6))
+        return cached[2][:, np.asarray(indices, dtype=int), :]

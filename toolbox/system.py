@@ -194,6 +194,7 @@ class System:
         self._linear = LinearSprings()  # the fixed spring-dampers: one linear item (ids < 0, _linear_id)
         self._linear_object = None      # its Exudyn ObjectGenericODE2 (after assembly)
         self._linear_reads: dict = {}   # cached rows of the linear outputs per list of ids (outputs)
+        self._linear_changed = False    # their matrices changed after assembly, not yet written
         self._recorded = RecordedSensors(self._linear_spring_forces)   # sensors served from the recorded state
         self._time_sensor = None        # the Exudyn sensor whose times the recorded sensors share
         self._last_written = None       # Exudyn's time of its last sensor write, as last seen
@@ -319,6 +320,12 @@ class System:
         self.mbs.SetObjectParameter(self._linear_object, "dampingMatrix", _sparse_container(d, n))
         self._linear_reads = {}
         self.request_jacobian()
+
+    def _flush_linear_springs(self) -> None:
+        """Write the linear spring-dampers' matrices if they changed since assembly (before a solve)."""
+        if self._linear_changed and self._linear_object is not None:
+            self._write_linear_springs()
+        self._linear_changed = False
 
     def _linear_spring_forces(self, obj: int, q, v) -> np.ndarray:
         """(n, 6) force [N] and torque [N m] of linear spring-damper ``obj`` at states q, v (n, n_ode2)."""
@@ -515,8 +522,7 @@ class System:
         self._recorded.changed(obj=obj)
         if int(obj) < 0:
             self._linear.set_matrices(_linear_index(obj), stiffness=stiffness)
-            if self._linear_object is not None:
-                self._write_linear_springs()
+            self._linear_changed, self._linear_reads = True, {}   # written before the next solve (_flush_linear_springs)
             return
         self.mbs.SetObjectParameter(int(obj), "stiffness", np.asarray(stiffness, dtype=float))
 
@@ -525,8 +531,7 @@ class System:
         self._recorded.changed(obj=obj)
         if int(obj) < 0:
             self._linear.set_matrices(_linear_index(obj), damping=damping)
-            if self._linear_object is not None:
-                self._write_linear_springs()
+            self._linear_changed, self._linear_reads = True, {}
             return
         self.mbs.SetObjectParameter(int(obj), "damping", np.asarray(damping, dtype=float))
 
@@ -952,6 +957,7 @@ class System:
         self.mbs.SetPostNewtonUserFunction(0)
         self._container.Reset()
         self._recorded = RecordedSensors(self._linear_spring_forces)     # the recorded state goes with the system
+        self._linear.maps = self._linear._forces_of = None      # and the outputs computed from it
 
     def solve_static(self) -> None:
         """Static equilibrium under the current loads, written to the initial values.
@@ -960,6 +966,7 @@ class System:
         round-off floor near 1e-6 (measured: 10 wagons with every nonlinear element), so a
         second attempt accepts 1e-5 (a residual of ~10 N against MN of dead load)."""
         message = ""
+        self._flush_linear_springs()
         for tolerance in (1e-7, 1e-5):
             try:
                 with _captured_output() as printed:
@@ -978,6 +985,7 @@ class System:
 
         if interrupt.stop_now():
             raise KeyboardInterrupt
+        self._flush_linear_springs()
         settings = dynamic_settings(end_time, time_step, spectral_radius, output_step, discontinuous_iterations,
                                     discontinuous_tolerance)
         printed: list[str] = []
@@ -1034,6 +1042,7 @@ class System:
         ComputeLinearizedSystem, what it prints kept in ``messages``): projected into the null
         space N of the algebraic constraints (bearings), or with ``project`` False the ODE2
         matrices as they are (N empty)."""
+        self._flush_linear_springs()
         with _captured_output() as printed:
             out = self.mbs.ComputeLinearizedSystem(projectIntoConstraintNullspace=project,
                                                    returnConstraintJacobian=True, returnConstraintNullspace=project)

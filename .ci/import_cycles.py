@@ -14,17 +14,22 @@ names they install as are read from setup.cfg's ``package_dir``, so the check ne
 of the package (and no Exudyn): stdlib only.
 
 The check fails (exit status 1) on any cycle among the module-level edges (a module that
-cannot be imported first without the other half-initialised) and on a package-level edge
-against the layering below, at module level; it reports the strongly connected components of
-the whole graph (deferred edges included) and every package edge against the layering
-(deferred ones are listed, not failed).
+cannot be imported first without the other half-initialised), on any cycle of the whole graph
+(deferred edges included) through the output catalogue or a declaration module (``COLLECTED``:
+the catalogue collects the declarations without importing the code that writes the outputs, so
+no chain of imports, even inside functions, leads from a code module back into it and out
+again), and on a package-level edge against the layering below, at module level. It reports
+the strongly connected components of the whole graph (the other deferred cycles are lazy
+imports of registries and helpers, listed, not failed) and every package edge against the
+layering (deferred ones are listed, not failed).
 
 Layering, top to bottom (an edge may point down or sideways, never up)::
 
     studies -> toolbox (bridgetrain, bridgetrain.components) -> models -> nonlinear -> base
 
 ``base``: the toolbox modules every layer may use (``BASE``: errors, units, the input-file layer,
-signal filters, the output catalogue); they import nothing above them at module level.
+signal filters, the output catalogue, its declarations and the Series it makes; a package listed
+there with its submodules); they import nothing above them at module level.
 
 Usage: ``python .ci/import_cycles.py [--root DIR] [--edges]``.
 """
@@ -43,7 +48,10 @@ LAYERS = {"bridgetrain.studies": 0, "bridgetrain": 1, "bridgetrain.components": 
           "bridgetrain.models": 2, "bridgetrain.nonlinear": 3}
 # the toolbox modules below every package (a module listed here is its own layer, the lowest)
 BASE = ("bridgetrain._version", "bridgetrain.errors", "bridgetrain.units", "bridgetrain.inputs",
-        "bridgetrain.signals", "bridgetrain.catalogue")
+        "bridgetrain.signals", "bridgetrain.catalogue", "bridgetrain.declarations", "bridgetrain.series")
+# the output catalogue and its declaration modules (with submodules): no cycle through them, even
+# counting the imports inside functions
+COLLECTED = ("bridgetrain.catalogue", "bridgetrain.declarations")
 LAYER_NAMES = {0: "studies", 1: "toolbox", 2: "models", 3: "nonlinear", 4: "base"}
 
 
@@ -215,9 +223,13 @@ def strongly_connected(nodes: set[str], edges: list[Edge]) -> list[list[str]]:
     return sorted(found, key=lambda c: (-len(c), c))
 
 
+def _within(module: str, packages: tuple[str, ...]) -> bool:
+    return any(module == p or module.startswith(p + ".") for p in packages)
+
+
 def layer(module: str) -> int:
     """The layer of a module (0 top: studies ... 4 bottom: base)."""
-    if module in BASE:
+    if _within(module, BASE):
         return 4
     best = ""
     for package in LAYERS:
@@ -229,6 +241,11 @@ def layer(module: str) -> int:
 def upward(edges: list[Edge]) -> list[Edge]:
     """The edges that point up the layering (a lower layer importing a higher one)."""
     return [e for e in edges if layer(e.source) > layer(e.target)]
+
+
+def collected_cycles(components: list[list[str]]) -> list[list[str]]:
+    """The strongly connected components (of the whole graph) holding a COLLECTED module."""
+    return [c for c in components if any(_within(m, COLLECTED) for m in c)]
 
 
 def package_matrix(edges: list[Edge]) -> dict[tuple[str, str], tuple[int, int]]:
@@ -246,7 +263,8 @@ def _short(module: str) -> str:
 
 
 def report(root: Path, show_edges: bool = False) -> tuple[str, bool]:
-    """The text report and whether the check passes (no module-level cycle, no module-level upward edge)."""
+    """The text report and whether the check passes (no module-level cycle, no cycle through the
+    catalogue even counting deferred imports, no module-level upward edge)."""
     mods = modules(root)
     edges = import_edges(root)
     nodes = set(mods)
@@ -271,6 +289,16 @@ def report(root: Path, show_edges: bool = False) -> tuple[str, bool]:
         members = set(comp)
         inside = sum(1 for e in deferred if e.source in members and e.target in members)
         lines.append(f"  {len(comp)} modules ({inside} deferred edges among them): " + ", ".join(_short(m) for m in comp))
+    through = collected_cycles(whole)
+    lines.append(f"cycles through the output catalogue or a declaration module, deferred imports counted: {len(through)}")
+    for comp in through:
+        lines.append(f"  CATALOGUE CYCLE ({len(comp)} modules): " + ", ".join(_short(m) for m in comp))
+        members = set(comp)
+        for e in sorted(edges, key=lambda e: (e.source, e.target)):
+            if e.source in members and e.target in members:
+                where = "deferred" if e.deferred else "module level"
+                lines.append(f"    {_short(e.source)} -> {_short(e.target)}  ({mods[e.source].relative_to(root)}:{e.line}, "
+                             f"{where})")
     lines.append("package dependencies (module level / deferred edges):")
     for (a, b), (n_top, n_def) in package_matrix(edges).items():
         lines.append(f"  {a:9s} -> {b:9s} {n_top:4d} / {n_def:d}")
@@ -285,8 +313,9 @@ def report(root: Path, show_edges: bool = False) -> tuple[str, bool]:
         lines.append("all edges:")
         for e in sorted(edges, key=lambda e: (e.source, e.target, e.line)):
             lines.append(f"  {_short(e.source)} -> {_short(e.target)}  {e.line}{' deferred' if e.deferred else ''}")
-    ok = not cycles and not up_top
-    lines.append("import structure: " + ("ok" if ok else "FAILED (module-level cycle or upward edge)"))
+    ok = not cycles and not through and not up_top
+    lines.append("import structure: " + ("ok" if ok else "FAILED (module-level cycle, cycle through the catalogue "
+                                          "or upward edge)"))
     return "\n".join(lines), ok
 
 

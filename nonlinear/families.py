@@ -26,6 +26,7 @@ import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from bridgetrain.declarations import OUTPUTS, declare
 from bridgetrain.errors import ParameterError
 from bridgetrain.nonlinear.element_specs import DamperElementSpec, FrictionElementSpec, GapElementSpec
 
@@ -155,7 +156,6 @@ def element_family(kind: str, keys: tuple = (), outputs: tuple = (), name: str |
         raise ParameterError("element family kind", kind, "one of " + ", ".join(KINDS))
 
     def register(function: Callable) -> Callable:
-        from bridgetrain.catalogue import declare
         family = ElementFamily(name or function.__name__, kind, tuple(keys), tuple(outputs), function,
                                function.__module__)
         ELEMENT_FAMILIES[family.name] = family
@@ -218,7 +218,6 @@ def check_declared(spec) -> None:
     """ParameterError unless every output of ``spec`` is in the output catalogue under its
     exact path with the element's unit (the components call it when they build an element,
     for specs made outside a family too, e.g. the coupler slack)."""
-    from bridgetrain.catalogue import OUTPUTS
     for path, unit in element_outputs(spec).items():
         declared = OUTPUTS.get(path)
         if declared is None or declared.unit != unit:

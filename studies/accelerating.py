@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from bridgetrain import en1991
-from bridgetrain.catalogue import declare, series
+from bridgetrain.catalogue import series
+from bridgetrain.declarations.studies import accelerating as _declared  # noqa: F401 (this module's outputs and metrics)
 from bridgetrain.studies import braking
 from bridgetrain.studies.registry import Study, StudyOption, register_study
 from bridgetrain.studies.resonance import VARIANTS_OPTION
@@ -29,8 +30,6 @@ def post(case, parameters: dict, summary: dict) -> dict:
                                             np.array(en1991.traction_force(case.span.loaded_length())))}
 
 
-declare("accelerating study", "study/en1991/traction_force", "N", (),
-        "EN 1991-2 6.5.3: 33 kN/m x loaded length (the girder whose bearings take it, <= 1000 kN)")
 STUDY = register_study(Study(
     "accelerating", "the train pulled by each tractive force", plan, post,
     options=(StudyOption("forces", "floats", "tractive forces, comma-separated", "N"), VARIANTS_OPTION,

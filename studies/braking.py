@@ -14,7 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from bridgetrain import en1991
-from bridgetrain.catalogue import declare, series
+from bridgetrain.catalogue import series
+from bridgetrain.declarations.studies import braking as _declared  # noqa: F401 (this module's outputs and metrics)
 from bridgetrain.runner import RunSpec
 from bridgetrain.studies.registry import Study, StudyOption, register_study
 from bridgetrain.studies.resonance import VARIANTS, VARIANTS_OPTION, variants_of
@@ -55,9 +56,6 @@ def post(case, parameters: dict, summary: dict) -> dict:
                                                  np.asarray(summary["max_bearing_longitudinal"]) / en)}
 
 
-declare("braking study", "study/en1991/braking_force", "N", (), "EN 1991-2 6.5.3: 20 kN/m x loaded length (the girder whose bearings take it, <= 6000 kN)")
-declare("braking study", "study/bearing_longitudinal_ratio", "-", ("run",),
-        "peak |sum of longitudinal bearing forces| / EN braking force, per run (summary order)")
 STUDY = register_study(Study(
     "braking", "brakes applied with the first axle at each position", plan, post,
     options=(StudyOption("positions", "floats", "brake application positions of the first axle, comma-separated",

@@ -24,14 +24,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from bridgetrain.catalogue import declare, series
+from bridgetrain.catalogue import series
+from bridgetrain.declarations.studies.hslm import METRICS
 from bridgetrain.errors import ConfigError, closest
 from bridgetrain.models.hslm import TRAINS
 from bridgetrain.runner import RunSpec
 from bridgetrain.studies.registry import REFINE_OPTION, Study, StudyOption, refine_choice, register_study
 from bridgetrain.sweep import speed_grid, speed_tag, union_speeds
 
-METRICS = {"max_acceleration_en1990": "m s-2", "max_deflection": "m", "daf": "-", "daf_moment": "-", "daf_shear": "-"}
 MIN_SPEED = 40.0            # m/s, EN 1991-2 6.4.6.2 (2): speeds from 40 m/s
 DEFAULT_LINE_SPEED = 350 / 3.6
 STEP = 5 / 3.6
@@ -129,19 +129,6 @@ def post(case, parameters: dict, summary: dict) -> dict:
                                                       "run": str(summary["run"][run[i, j]])})
     return out
 
-
-declare("hslm study", "study/hslm/speeds", "m s-1", ("speed",),
-        "speeds of the study: the grid and the refined speeds of every train")
-declare("hslm study", "study/hslm/trains", "-", ("train",), "index of each HSLM train; attr names")
-for _m, _u in METRICS.items():
-    declare("hslm study", f"study/hslm/{_m}", _u, ("train", "speed"),
-            f"{_m} of every train at every speed, NaN where the train has no run; attr trains")
-    declare("hslm study", f"study/hslm/envelope/{_m}", _u, ("speed",),
-            f"{_m}: largest over the trains at each speed (a train without a run there: interpolated between its runs)")
-    declare("hslm study", f"study/hslm/envelope/{_m}_train", "-", ("speed",),
-            f"index (attr trains) of the train giving the envelope of {_m} at each speed, -1 none")
-    declare("hslm study", f"study/hslm/governing/{_m}", _u, (),
-            f"{_m}: largest of the study; attrs train, speed [m/s], run")
 
 STUDY = register_study(Study(
     "hslm", "EN 1991-2 HSLM A1..A10 over the speed range: envelope, governing train and speed", plan, post,

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from bridgetrain.catalogue import declare, series
+from bridgetrain.catalogue import series
+from bridgetrain.declarations.studies import tbi as _declared  # noqa: F401 (this module's outputs and metrics)
 from bridgetrain.errors import ConfigError, closest
 from bridgetrain.runner import RunSpec
 from bridgetrain.studies.registry import Study, StudyOption, register_study
@@ -52,15 +53,6 @@ def post(case, parameters: dict, summary: dict) -> dict:
                                                   comp / tb.RAIL_STRESS_LIMIT_COMPRESSION),
             "tbi/tension_utilisation": series("study/tbi/tension_utilisation", tens / tb.RAIL_STRESS_LIMIT_TENSION)}
 
-
-declare("tbi study", "study/tbi/braking_force", "N", (), "EN 1991-2 6.5.3 braking force 20 kN/m x loaded length "
-        "(at most 6000 kN)")
-declare("tbi study", "study/tbi/traction_force", "N", (), "EN 1991-2 6.5.3 traction force 33 kN/m x loaded length "
-        "(at most 1000 kN)")
-declare("tbi study", "study/tbi/compression_utilisation", "-", ("run",),
-        "max_rail_stress_compression / 72 MPa (EN 1991-2 6.5.4.5.1), per run in the summary's order")
-declare("tbi study", "study/tbi/tension_utilisation", "-", ("run",),
-        "max_rail_stress_tension / 92 MPa (EN 1991-2 6.5.4.5.1)")
 
 STUDY = register_study(Study(
     "tbi", "track-bridge interaction: rail stresses, bearing forces and deck-end displacements (UIC 774-3)",

@@ -4,93 +4,41 @@ writes it. The HDF5 writer takes units and descriptions from here and refuses a 
 metric that is not declared; ``docs/outputs.md`` is generated from it
 (``python -m bridgetrain.catalogue > docs/outputs.md``).
 
-A path may hold one ``{name}`` placeholder for a family of groups (e.g. the connection kinds
-under ``train/connections/{kind}/force``); an exact path is looked up before the patterns.
+The declarations live in the declaration modules (``toolbox/declarations/``: one per
+declaring module, at the mirrored path, importing nothing but the declaration machinery) and in the element
+families (``nonlinear/families.py``); ``load_all`` imports those only, so collecting the catalogue
+imports no component, no study and no solver. A path may hold one ``{name}`` placeholder for a
+family of groups (e.g. the connection kinds under ``train/connections/{kind}/force``); an exact
+path is looked up before the patterns.
 """
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass
-
 import numpy as np
 
-
-@dataclass(frozen=True)
-class Output:
-    """One dataset: path (relative to the run group, or to /study/ for study outputs), unit,
-    dimension names (first "time" for time series), meaning, and who writes it."""
-
-    path: str
-    unit: str
-    dims: tuple
-    description: str
-    owner: str
-
-    @property
-    def time_axis(self) -> bool:
-        """Whether the dataset is a time series (first dimension ``time``)."""
-        return bool(self.dims) and self.dims[0] == "time"
-
-
-TEXT = "text"     # the unit of a text metric (a word per run, e.g. which load model governs)
-
-
-@dataclass(frozen=True)
-class Metric:
-    """One per-run summary metric: name, unit (TEXT: a string per run, not a number), meaning,
-    who computes it."""
-
-    name: str
-    unit: str
-    description: str
-    owner: str
-
-
-OUTPUTS: dict[str, Output] = {}
-METRICS: dict[str, Metric] = {}
-_PATTERNS: list[tuple[re.Pattern, Output]] = []
-
-
-def declare(owner: str, path: str, unit: str, dims: tuple, description: str) -> Output:
-    """Declare a dataset (idempotent for the same declaration)."""
-    out = Output(path, unit, tuple(dims), description, owner)
-    if path in OUTPUTS and OUTPUTS[path] != out:
-        raise ValueError(f"output {path!r} declared twice, differently ({OUTPUTS[path].owner}, {owner})")
-    OUTPUTS[path] = out
-    if "{" in path:
-        regex = re.escape(path).replace(r"\{", "{").replace(r"\}", "}")
-        regex = re.sub(r"{[a-z_]+}", r"[A-Za-z0-9_]+", regex)
-        _PATTERNS.append((re.compile(f"^{regex}$"), out))
-    return out
-
-
-def metric(owner: str, name: str, unit: str, description: str) -> Metric:
-    """Declare a per-run summary metric."""
-    m = Metric(name, unit, description, owner)
-    if name in METRICS and METRICS[name] != m:
-        raise ValueError(f"metric {name!r} declared twice, differently")
-    METRICS[name] = m
-    return m
+# the declaration machinery and the registries, re-exported (the catalogue's names since it began)
+from bridgetrain.declarations import (  # noqa: F401
+    _PATTERNS,
+    METRICS,
+    OUTPUTS,
+    TEXT,
+    Metric,
+    Output,
+    declare,
+    find,
+    metric,
+)
+from bridgetrain.series import Series
 
 
 def lookup(path: str) -> Output:
     """The declaration of a dataset path (exact, else the first matching pattern); KeyError if none."""
-    found = _find(path)
+    found = find(path)
     if found is None:      # maybe declared by a module not imported yet
         load_all()
-        found = _find(path)
+        found = find(path)
     if found is not None:
         return found
     raise KeyError(f"dataset {path!r} is not in the output catalogue (toolbox/catalogue.py)")
-
-
-def _find(path: str) -> Output | None:
-    if path in OUTPUTS and "{" not in path:
-        return OUTPUTS[path]
-    matches = [out for regex, out in _PATTERNS if regex.match(path)]
-    if matches:   # the most specific pattern (most literal characters) wins
-        return max(matches, key=lambda o: len(re.sub(r"{[a-z_]+}", "", o.path)))
-    return None
 
 
 def metric_unit(name: str) -> str:
@@ -103,23 +51,39 @@ def metric_unit(name: str) -> str:
 
 def series(path: str, data, attrs: dict | None = None, description: str | None = None):
     """A Series of the declared dataset ``path``: unit, description and time axis from the catalogue."""
-    from bridgetrain.result import Series
-
     out = lookup(path)
     return Series(np.asarray(data), out.unit, description or out.description, dict(attrs or {}), out.time_axis)
 
 
-declare("Result", "time", "s", ("time",), "output times (the dimension scale of every time series)")
-
-
 def load_all() -> None:
-    """Import every module that declares outputs (components, studies)."""
-    import bridgetrain.components  # noqa: F401
-    import bridgetrain.components.rail_track  # noqa: F401
-    import bridgetrain.fatigue  # noqa: F401
-    import bridgetrain.studies  # noqa: F401
-    import bridgetrain.tbi_crossing  # noqa: F401
-    import bridgetrain.tbi_run  # noqa: F401
+    """Import every declaration module and the element families (whose outputs their families
+    declare, nonlinear/families.py): no component, study or solver. The order is the one the
+    metrics of one owner appear in (docs/outputs.md lists them by owner, then as declared)."""
+    # first, as in a run (components/span.py imports crossing): the Span's crossing metric leads its metrics
+    import bridgetrain.declarations.crossing  # noqa: F401
+
+    # isort: split
+    import bridgetrain.declarations.components.drive  # noqa: F401
+    import bridgetrain.declarations.components.elements  # noqa: F401
+    import bridgetrain.declarations.components.links  # noqa: F401
+    import bridgetrain.declarations.components.modal_span  # noqa: F401
+    import bridgetrain.declarations.components.moving_forces  # noqa: F401
+    import bridgetrain.declarations.components.rail_track  # noqa: F401
+    import bridgetrain.declarations.components.span  # noqa: F401
+    import bridgetrain.declarations.components.vehicles  # noqa: F401
+    import bridgetrain.declarations.components.wheel_rail  # noqa: F401
+    import bridgetrain.declarations.fatigue  # noqa: F401
+    import bridgetrain.declarations.studies.accelerating  # noqa: F401
+    import bridgetrain.declarations.studies.braking  # noqa: F401
+    import bridgetrain.declarations.studies.hslm  # noqa: F401
+    import bridgetrain.declarations.studies.irregularity  # noqa: F401
+    import bridgetrain.declarations.studies.resonance  # noqa: F401
+    import bridgetrain.declarations.studies.tbi  # noqa: F401
+    import bridgetrain.declarations.tbi_crossing  # noqa: F401
+    import bridgetrain.declarations.tbi_run  # noqa: F401
+    from bridgetrain.nonlinear.families import load_families
+
+    load_families()
 
 
 def markdown() -> str:

@@ -9,13 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from bridgetrain.catalogue import TEXT, metric
+from bridgetrain.declarations.crossing import COMPLETE
 
-COMPLETE = "complete"
 CUT_SHORT = "incomplete: the last axle had not left the span when the run ended (ratios NaN)"
 NEVER = "never on the span: the first axle did not reach it (ratios NaN)"
-
-metric("Span", "crossing", TEXT, f"'{COMPLETE}', or why the dynamic ratios are NaN (toolbox/crossing.py)")
 
 
 def crossing_state(case, ds: dict) -> str:

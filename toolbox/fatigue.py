@@ -51,7 +51,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bridgetrain.catalogue import declare
+from bridgetrain.declarations import fatigue as _declared  # noqa: F401 (this module's outputs and metrics)
 from bridgetrain.errors import ConfigError, ParameterError
 
 N_C, N_D, N_L = 2.0e6, 5.0e6, 1.0e8       # cycles: reference, constant amplitude limit, cut-off (Fig. 7.1)
@@ -62,20 +62,6 @@ MPA = 1.0e6                                # Pa per MPa (N/mm2)
 # EN 1993-1-9 Tables 8.1-8.10 detail categories Delta sigma_C [MPa] (direct stress)
 DETAIL_CATEGORIES = (36, 40, 45, 50, 56, 63, 71, 80, 90, 100, 112, 125, 140, 160)
 DEFAULT_DETAIL = 71                        # MPa, e.g. transverse butt welds, cover plate ends (a common girder detail)
-
-OWNER = "fatigue command"
-declare(OWNER, "fatigue/moment_ranges", "N m", ("cycle",),
-        "rainflow (ASTM E1049-85) ranges of the link's train-induced M_y (bridge/links/moment), one per cycle; "
-        "group attrs link, x [m], modulus [m3] (NaN: none), gamma_Ff, gamma_Mf, max_moment_range [N m], "
-        "static_moment_range [N m], dynamic_factor, cycles")
-declare(OWNER, "fatigue/ranges", "Pa", ("cycle",),
-        "rainflow stress ranges M_y / W of the link (with a section modulus W), one per cycle")
-declare(OWNER, "fatigue/counts", "-", ("cycle",), "count of each rainflow cycle: 1 (full) or 0.5 (half)")
-declare(OWNER, "fatigue/detail_category", "Pa", ("detail_category",),
-        "EN 1993-1-9 detail categories Delta sigma_C (the axis of fatigue/damage)")
-declare(OWNER, "fatigue/damage", "-", ("detail_category",),
-        "Palmgren-Miner damage sum n_i / N_i of the run's cycles on the EN 1993-1-9 Fig. 7.1 curve of each "
-        "detail category, with gamma_Ff and gamma_Mf (group attrs)")
 
 
 @dataclass(frozen=True)

@@ -8,16 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-
-@dataclass
-class Series:
-    """One output dataset: values, SI units, meaning and extra attributes (e.g. ``names``)."""
-
-    data: np.ndarray
-    units: str
-    description: str = ""
-    attrs: dict = field(default_factory=dict)
-    time_axis: bool = True  # first dimension is the time axis
+from bridgetrain.series import Series  # noqa: F401 (bridgetrain.result.Series: its name since it began)
 
 
 @dataclass

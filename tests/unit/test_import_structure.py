@@ -82,3 +82,38 @@ def test_an_upward_module_level_import_fails(graph, tmp_path):
     (root / "models" / "span.py").write_text("from bridgetrain.config import SCHEMA\n")
     text, ok = graph.report(root)
     assert not ok and "models.span -> config" in text and "MODULE LEVEL" in text
+
+
+def test_a_deferred_cycle_through_the_catalogue_fails_one_elsewhere_does_not(graph, tmp_path):
+    # the catalogue collects a declaration module (inside a function), which imports only the
+    # declaration machinery; the component imports its declarations: no cycle through the catalogue
+    root = _tree(tmp_path, {
+        "toolbox/__init__.py": "",
+        "toolbox/catalogue.py": "from bridgetrain.declarations import declare\n\n"
+                                "def load_all():\n    import bridgetrain.declarations.span\n",
+        "toolbox/declarations/__init__.py": "def declare(*args):\n    pass\n",
+        "toolbox/declarations/span.py": "from bridgetrain.declarations import declare\n",
+        "toolbox/components/__init__.py": "",
+        "toolbox/components/span.py": "from bridgetrain.catalogue import series\n"
+                                      "from bridgetrain.declarations import span as _declared\n",
+        # a deliberate lazy import elsewhere: a deferred cycle, listed, not failed
+        "toolbox/registry.py": "def names():\n    from bridgetrain import plugins\n",
+        "toolbox/plugins.py": "from bridgetrain.registry import names\n",
+        "models/__init__.py": "",
+    })
+    text, ok = graph.report(root)
+    assert ok, text
+    assert "cycles counting deferred imports too: 1" in text and "registry" in text
+    assert "through the output catalogue or a declaration module, deferred imports counted: 0" in text
+    # the catalogue collects by importing the component (today's load_all before issue 28 item 5)
+    (root / "toolbox" / "catalogue.py").write_text("def load_all():\n    import bridgetrain.components.span\n")
+    text, ok = graph.report(root)
+    assert not ok, text
+    assert "CATALOGUE CYCLE (2 modules): catalogue, components.span" in text
+    assert "catalogue -> components.span  (toolbox/catalogue.py:2, deferred)" in text
+    # a declaration module that imports code closes a cycle through it too
+    (root / "toolbox" / "catalogue.py").write_text("def load_all():\n    import bridgetrain.declarations.span\n")
+    (root / "toolbox" / "declarations" / "span.py").write_text(
+        "from bridgetrain.declarations import declare\n\ndef f():\n    from bridgetrain.components import span\n")
+    text, ok = graph.report(root)
+    assert not ok and "CATALOGUE CYCLE (3 modules): catalogue, components.span, declarations.span" in text, text

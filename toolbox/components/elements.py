@@ -10,9 +10,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bridgetrain.catalogue import declare, metric, series
+from bridgetrain.catalogue import series
 from bridgetrain.components.base import Component, Context
 from bridgetrain.components.friction_limits import StepLimits
+from bridgetrain.declarations.components import elements as _declared  # noqa: F401 (this module's outputs and metrics)
 from bridgetrain.nonlinear.families import check_declared, load_families
 from bridgetrain.nonlinear.friction import FrictionSpec, add_friction
 from bridgetrain.nonlinear.friction_rules import TAKES_ARRAYS, USES_CLOSING, rule_of
@@ -23,14 +24,9 @@ if TYPE_CHECKING:
     from bridgetrain.system import CoordinateElement
 
 # the outputs of the wagons' elements are declared by their families (nonlinear/families.py);
-# the coupler slack is built between vehicles (models/train_builder.py), its outputs here
+# the coupler slack is built between vehicles (models/train_builder.py), its outputs declared in
+# declarations/components/elements.py
 load_families()
-declare("GapElements", "train/connections/coupler_gap/force", "N", ("time", "element"),
-        "coupler slack: gap element force on its second body (attr body1) along the element axis")
-declare("GapElements", "train/connections/coupler_gap/coordinate", "m", ("time", "element"),
-        "coupler slack: relative coordinate of the gap element")
-metric("FrictionElements", "wedge_slip_share", "-", "share of the time the friction wedges slide (mean over the wedges; "
-       "NaN without wedge friction)")
 SLIP_AT = 1.0 - 5e-3    # a friction element slides while |F| >= SLIP_AT x its limit
 
 

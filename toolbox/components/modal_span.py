@@ -51,14 +51,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bridgetrain.catalogue import metric
 from bridgetrain.components.base import Component, Context, held
 from bridgetrain.components.span import SpanLoads
+from bridgetrain.declarations.components import modal_span as _declared  # noqa: F401 (this module's outputs and metrics)
 from bridgetrain.models.rail_line import grid_interpolate
-
-# the modal runs' metric (toolbox/modal_run.py, which imports the solver: declared here, so the
-# catalogue is collected without Exudyn)
-metric("ModalSpan", "modes", "-", "number of modes of the modal span (bridge.model = 'modal')")
 
 CARRIER_MASS = 1.0        # kg, each rail carrier (negligible: its inertia load is in the span load)
 CARRIER_INERTIA = 0.1     # kg m2, about each axis

@@ -3,15 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from bridgetrain.catalogue import declare, metric, series
+from bridgetrain.catalogue import series
 from bridgetrain.components.base import Component, Context
+from bridgetrain.declarations.components import moving_forces as _declared  # noqa: F401 (this module's outputs and metrics)
 from bridgetrain.models.moving_loads import segment_loads
-
-declare("TrainMotion", "train/position", "m", ("time",), "x of the first axle from the span start")
-declare("TrainMotion", "train/speed", "m s-1", ("time",), "train speed")
-declare("TrainMotion", "train/axle_positions", "m", ("axle",), "axle positions behind the first axle")
-declare("TrainMotion", "train/axle_loads", "N", ("axle",), "axle loads")
-metric("TrainMotion", "max_coupler_force", "N", "largest |coupler tension or compression| (NaN without couplers)")
 
 
 class TrainMotion(Component):

@@ -7,8 +7,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bridgetrain.catalogue import declare, series
+from bridgetrain.catalogue import series
 from bridgetrain.components.base import Component, Context
+from bridgetrain.declarations.components import vehicles as _declared  # noqa: F401 (this module's outputs and metrics)
 from bridgetrain.errors import ParameterError
 from bridgetrain.models.rigid import carried_load, lump, rotation_xyz
 from bridgetrain.models.train_builder import vehicle_spec
@@ -16,21 +17,6 @@ from bridgetrain.models.train_builder import vehicle_spec
 if TYPE_CHECKING:
     from bridgetrain.models.vehicle import ConnectionSpec
 
-declare("Vehicles", "train/bodies/displacement", "m", ("time", "body", "component"),
-        "COG displacement from the static equilibrium, global x,y,z (x relative to the nominal travel); attr names")
-declare("Vehicles", "train/bodies/rotation", "rad", ("time", "body", "component"),
-        "Tait-Bryan rotations x,y,z from the static equilibrium; attr names")
-declare("Vehicles", "train/bodies/velocity", "m s-1", ("time", "body", "component"),
-        "COG velocity, global x,y,z (x: the train's speed included); attr names")
-declare("Vehicles", "train/bodies/acceleration", "m s-2", ("time", "body", "component"),
-        "COG acceleration, global x,y,z; attr names")
-declare("Vehicles", "train/connections/{kind}/force", "N", ("time", "element", "component"),
-        "force of a linear connection on its first body (attr body0), axes of that body; total (static included); "
-        "for a rigid one (a rigid cargo) the carried part's Newton-Euler load m (g - a)")
-declare("Vehicles", "train/connections/{kind}/moment", "N m", ("time", "element", "component"),
-        "moment of a linear connection on its first body (attr body0), axes of that body, about the connection point")
-declare("Vehicles", "train/couplers/force", "N", ("time", "coupler"),
-        "coupler force, longitudinal, tension positive (with clearances: slack and draft gear); attr names")
 
 FREIGHT_OUTPUT_STEP = 2e-3   # s, default sampling of freight-train runs: every k-th step, k h <= 2 ms (>= 500 Hz)
 

@@ -1,0 +1,1 @@
+"""The output declarations of bridgetrain.studies (one module per declaring module, same name)."""

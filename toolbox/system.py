@@ -551,7 +551,7 @@ class System:
         set_parameter, table = self.mbs.SetObjectParameter, self._friction
         for element, limit in zip(elements, np.maximum(np.asarray(limits, dtype=float), 0.0).tolist()):
             set_parameter(element.connector, "dynamicFrictionForce", limit)
-            position = table.position.get(element.connector)
+            position = table.position.get(int(element.connector))     # keyed by int (an ObjectIndex hashes apart)
             if position is not None:
                 table.limit[position] = limit
 

@@ -1,7 +1,7 @@
 """Benchmark (issue 13, goal 1): the time-step study behind the multibody default step. Each
 case a default step must serve (smooth and irregular track, a rail step, linear and every
 nonlinear element, braking, a locomotive, empty wagons, the sprung mass, the single wheelset)
-runs at its default step h (toolbox/config.default_time_step: 1.5 ms for freight trains on a
+runs at its default step h (toolbox/solver_settings.default_time_step: 1.5 ms for freight trains on a
 smooth track, 1 ms otherwise) and at h/2 in the same process, one core; printed: the summary
 values that govern a bridge check and a running-safety check (EN deck acceleration, max
 deflection, max M_y, max wheel unloading dQ/Q, max Y/Q) at both steps, their differences (goal:

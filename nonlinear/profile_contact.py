@@ -3,8 +3,10 @@ user rails, canted 1:40 or 1:20 (``[nonlinear] wheel_profile``, ``rail_profile``
 
 A table over the wheelset's lateral shift y relative to the track (rigid profiles, no roll;
 nonlinear/contact_geometry.py) gives the rolling-radius difference dr(y) and the contact angle
-of each wheel. Once per time step, from the current state (lagged by one step, like every
-profile-dependent quantity; the normal and creep springs themselves stay implicit in C++):
+of each wheel. At every lagged update (t = 0, then the first step at least the lagged-update
+interval after the last, 2 ms: toolbox/solver_settings.py LAGGED_UPDATE_INTERVAL), from the
+current state (lagged, like every profile-dependent quantity; the normal and creep springs
+themselves stay implicit in C++):
 - conicity: the creep connector's yaw-moment coupling K[5,1] = 2 f11 e0 gamma_s / r0 uses the
   secant gamma_s = dr(y) / (2 y) instead of the cone's constant gamma;
 - tread contact angles: lateral force N_L tan(a_L) - N_R tan(a_R) (the gravitational stiffness)

@@ -5,11 +5,13 @@ import copy
 import hashlib
 import os
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from bridgetrain import config as cfg
 from bridgetrain.errors import ConfigError
+from bridgetrain.solver_settings import SolverSettings
 
 MAX_STEPS = 100_000_000   # time steps of one run
 
@@ -83,12 +85,12 @@ class Case:
     def check_run_length(self) -> None:
         """At most MAX_STEPS time steps (the solver counts them in a 32-bit integer, and every
         output sample is kept in memory): ConfigError naming the keys otherwise."""
-        s = self.config["solver"]
-        steps = self.end_time() / s["time_step"]
+        s = self.solver
+        steps = s.end_time / s.time_step
         if not np.isfinite(steps) or steps > MAX_STEPS:
-            raise ConfigError("solver.time_step", s["time_step"],
+            raise ConfigError("solver.time_step", s.time_step,
                               f"a step that gives at most {MAX_STEPS:.0e} steps over the run "
-                              f"(solver.end_time or the crossing: {self.end_time():g} s; here {steps:.3g} steps)")
+                              f"(solver.end_time or the crossing: {s.end_time:g} s; here {steps:.3g} steps)")
 
     @classmethod
     def default(cls) -> Case:
@@ -125,6 +127,12 @@ class Case:
                                   "bridge.segments": b["segments"]})
 
     # --- views -------------------------------------------------------------------------
+    @cached_property
+    def solver(self) -> SolverSettings:
+        """The solver settings (toolbox/solver_settings.py): time step, output step, lagged-update
+        interval, spectral radius, discontinuous iteration, simulated time, gravity; resolved once."""
+        return SolverSettings.from_config(self.config, self.end_time())
+
     @property
     def toml(self) -> str:
         """The resolved configuration as TOML text (reruns exactly)."""

@@ -117,6 +117,7 @@ def load_all() -> None:
     import bridgetrain.components  # noqa: F401
     import bridgetrain.components.rail_track  # noqa: F401
     import bridgetrain.fatigue  # noqa: F401
+    import bridgetrain.solver_settings  # noqa: F401
     import bridgetrain.studies  # noqa: F401
     import bridgetrain.tbi_crossing  # noqa: F401
     import bridgetrain.tbi_run  # noqa: F401

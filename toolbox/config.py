@@ -26,6 +26,7 @@ from bridgetrain.models.supports import fixed_ends, line_letter
 
 from .en1991 import DECK_TYPES
 from .errors import ConfigError, closest
+from .solver_settings import default_time_step
 from .tbi_run import CROSSING_CASES, LOAD_CASES as TBI_LOAD_CASES
 from .units import parse_speed
 
@@ -764,21 +765,6 @@ def resolve_damping(cfg: dict, written: dict) -> None:
     b["damping_ratio"] = got["ratio"]
 
 
-# s, the steps the multibody default is chosen from: the largest that the wheel-rail contact
-# (1/(8 f_contact)) and the span (1/(100 n0)) allow, at most SMOOTH_FREIGHT_STEP for freight trains
-# on a smooth track, SMOOTH_STEP for the sprung mass on a smooth track and EXCITED_STEP where the
-# wheels are excited (irregularities, a rail profile) and for the single wheelset (its flange).
-# Step study (bench/bench_step.py, each at h and h/2): freight on a smooth track at 1.5 ms within
-# 0.6 % (R1 linear and every nonlinear element, 3 braking wagons, 2ES6 + 5 wagons, 10 empty
-# wagons: EN deck acceleration, dQ/Q, deflection, M_y); a 2 mm rail step at 1 ms EN +4.7 %, dQ/Q
-# +5.0 %, at 0.5 ms +0.9 %, -0.4 %; the wheelset's dQ/Q -2.2 % at 1 ms, -0.9 % at 0.5 ms; the VBI
-# sprung mass EN -1.0 % at 1 ms
-MULTIBODY_STEPS = (1.5e-3, 1.25e-3, 1.0e-3, 7.5e-4, 5.0e-4, 2.5e-4, 1.0e-4)
-SMOOTH_FREIGHT_STEP = 1.5e-3    # s
-SMOOTH_STEP = 1.0e-3            # s
-EXCITED_STEP = 5.0e-4           # s
-
-
 MODAL_BY_DEFAULT = ("moving-forces", "hslm")   # train kinds that run on the modal span unless told otherwise
 
 
@@ -819,36 +805,6 @@ def default_segments(cfg: dict) -> int:
     wanted = SEGMENTS_MODAL if b["model"] == "modal" and cfg["train"]["kind"] in MODAL_BY_DEFAULT else SEGMENTS_DEFAULT
     need = segments_needed(SpanParameters.from_config({**b, "segments": SEGMENTS_DEFAULT}))
     return int(min(max(wanted, need), cast(float, SCHEMA["bridge"]["segments"].high)))
-
-
-# s, the modal span's default step under moving forces and HSLM trains: its integration is exact
-# for a load linear between steps, so the step only samples the moving load; but an axle's entry
-# and exit are kinks in its modal load that the samples round: HSLM-A2 at 164 km/h on the 15 m
-# benchmark, EN deck acceleration -4.2 % at 2 ms, -2.9 % at 0.5 ms against the continuous beam
-# (21 segments; -1.9 % at 41 segments and 0.5 ms, the rest the EN filter)
-MODAL_STEP = 5.0e-4
-
-
-def default_time_step(cfg: dict, spec=None) -> float:
-    """The default integration step [s]: moving forces 1 ms on the segment span, on the modal span
-    MODAL_STEP (0.5 ms: its exact integration only samples the moving load), both within
-    1/(100 n0); vehicles with bodies (``spec``, their VehicleSpec)
-    the largest of MULTIBODY_STEPS within 1/(8 f_contact), 1/(100 n0) (n0 the span's first
-    vertical frequency [Hz]) and the cap of its excitation: on a smooth track (no irregularity,
-    no rail profile) SMOOTH_FREIGHT_STEP for freight trains, SMOOTH_STEP for the sprung mass;
-    EXCITED_STEP on an excited track and for the single wheelset."""
-    from bridgetrain.models.span import SpanParameters
-    h_span = 1.0 / (100.0 * SpanParameters.from_config(cfg["bridge"]).vertical_frequency(1))
-    if spec is None:     # moving forces: on the segment span too within 1/(100 n0) (short or continuous spans)
-        return min(MODAL_STEP if cfg["bridge"]["model"] == "modal" else 1.0e-3, h_span)
-    from bridgetrain.models.train_builder import contact_step_limit
-    track = cfg["track"]
-    smooth = track["irregularity"] == "none" and track["profile_x"] is None
-    kind = cfg["train"]["kind"]
-    cap = EXCITED_STEP if not smooth or kind == "wheelset" else \
-        SMOOTH_FREIGHT_STEP if kind == "freight" else SMOOTH_STEP
-    limit = min(h_span, contact_step_limit(spec)[0], cap)
-    return next((h for h in MULTIBODY_STEPS if h <= limit * (1.0 + 1e-9)), limit)
 
 
 def _check_profile(track: dict) -> None:

@@ -8,7 +8,9 @@
                       (bridgetrain.inputs; each run's own under /runs/<name>/inputs/); report and
                       run --from read them from here, never from the stored path
     /runs/<name>/     one group per run; attrs status, message, wall_time [s], time_reached [s],
-                      speed [m s-1]; a "config" string dataset; time (dimension scale) and outputs
+                      speed [m s-1]; a "config" string dataset; solver/ (the solver settings it ran
+                      with, bridgetrain.solver_settings: scalar datasets with units); time
+                      (dimension scale) and outputs
     /summary/         run, status, speed, max_deflection, max_acceleration,
                       max_acceleration_en1990 (one entry per run, in run order)
 
@@ -152,6 +154,8 @@ class ResultsWriter:
         cfg.attrs.update(units="", description="this run's resolved configuration (TOML): reruns exactly")
         from bridgetrain import inputs as files
         files.write(g, getattr(result, "inputs", None) or {})
+        for path, value in getattr(result, "solver_settings", {}).items():   # with or without histories
+            write_series(g, path, value)
         time = None
         if histories and "time" in result.datasets:
             time = write_series(g, "time", result.datasets["time"])

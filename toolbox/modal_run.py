@@ -217,9 +217,7 @@ def run_modal(case, result) -> None:
 
     start = _time.perf_counter()
     model = modal_model(case)
-    h = case.config["solver"]["time_step"]
-    out_step = case.config["solver"]["output_step"] or h
-    end = case.end_time()
+    h, end = case.solver.time_step, case.solver.end_time
     t = np.arange(0.0, end + 0.5 * h, h)
     f_seg = _segment_loads(model, case, t)                        # (n_t, 3N)
     phi_seg = model.phi[model.dofs]                                # (3N, m)
@@ -227,7 +225,7 @@ def run_modal(case, result) -> None:
     if h not in model.steps:
         model.steps[h] = modal.foh_coefficients(model.omega, model.zeta, h)
     q, qd, qdd = modal.integrate(load, model.omega, model.zeta, h, model.steps[h])
-    every = max(1, int(round(out_step / h)))
+    every = case.solver.output_every
     sel = slice(0, None, every)
     t_out, q, qd, qdd, load, f_seg = t[sel], q[sel], qd[sel], qdd[sel], load[sel], f_seg[sel]
     f_full = np.zeros((t_out.size, model.M.shape[0]))
@@ -272,7 +270,7 @@ def span_outputs(model: ModalModel, case, t: np.ndarray, u, v, a, f, earlier: di
     # the connections carry the dead load as in the segment span (the kinematics are measured
     # from the dead-load state): their outputs at u + u_dead under f + f_dead, and at the dead
     # state alone for the components' static values (ModalSystem.sensor_value)
-    u0, f0 = model.dead_state(case.config["solver"]["gravity"])
+    u0, f0 = model.dead_state(case.solver.gravity)
     _link_outputs(model, sol, u + u0, v)
     _bearing_outputs(model, sol, u + u0, v, a, f + f0)
     dead: dict[str, dict] = {"objects": {}}

@@ -40,6 +40,7 @@ class Result:
     solver_stats: dict = field(default_factory=dict)  # steps, newton_iterations, jacobian_updates, ...
     solver_messages: list = field(default_factory=list)  # what the solver printed (kept here, never shown)
     inputs: dict = field(default_factory=dict, repr=False)  # {parameter: (path, bytes)}: the input files (Case.inputs)
+    solver_settings: dict = field(default_factory=dict, repr=False)  # {"solver/<name>": Series}: Case.solver's
 
     def __getitem__(self, path: str) -> np.ndarray:
         return self.datasets[path].data

@@ -371,7 +371,7 @@ def _failed(base: Case, spec: RunSpec, exc: Exception):
     case = base.with_changes(spec.changes)
     r = Result(spec.name, case.toml, case.speed, status="failed",
                message=f"worker error: {type(exc).__name__}: {exc} (at {time.strftime('%Y-%m-%d %H:%M:%S')})",
-               inputs=dict(case.inputs))
+               inputs=dict(case.inputs), solver_settings=case.solver.datasets())
     return r
 
 

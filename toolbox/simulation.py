@@ -20,9 +20,8 @@ from bridgetrain.components import components_for
 from bridgetrain.components.base import Component, Context, Step
 from bridgetrain.errors import SolverError
 from bridgetrain.result import Result
+from bridgetrain.solver_settings import MODAL_RUN_KINDS
 from bridgetrain.system import System
-
-SLOW_UPDATE = 2.0e-3  # s, interval of the lagged nonlinear updates (the profile law)
 
 
 class Simulation:
@@ -41,13 +40,6 @@ class Simulation:
         self.last_slow = -1.0
         self.dt = 0.0       # s, the step of the dynamic solves (0 before them: the statics)
 
-    def solver_options(self) -> dict:
-        """Solver options the components ask for (their ``solver_options``; the last one wins)."""
-        out: dict = {}
-        for component in self.components:
-            out.update(getattr(component, "solver_options", {}))
-        return out
-
     def each(self, phase: str, *args) -> None:
         """Call phase ``phase`` of every component, in order."""
         for component in self.components:
@@ -55,8 +47,9 @@ class Simulation:
 
     def step(self, t: float, before_static: bool = False) -> None:
         """One step's updates: every component (those flagged ``updates_before_static`` only,
-        before the statics), then their end-of-step work, then the system's index lists."""
-        slow = t - self.last_slow >= SLOW_UPDATE - 1e-9 or t == 0.0
+        before the statics), then their end-of-step work, then the system's index lists; the lagged
+        updates are due as the case's solver settings say (SolverSettings.lagged_update_due)."""
+        slow = self.case.solver.lagged_update_due(t, self.last_slow)
         if slow:
             self.last_slow = t
         step = Step(t, slow, 0.0 if before_static else self.dt)
@@ -76,12 +69,6 @@ class Simulation:
         if self.progress is not None:
             self.progress(t)
 
-    @property
-    def output_step(self) -> float:
-        """Output sampling interval [s]: the vehicles' (freight), else ``solver.output_step``."""
-        vehicles = self.ctx.get("vehicles")
-        return vehicles.output_step if vehicles is not None else self.case.config["solver"]["output_step"]
-
     def assemble(self) -> None:
         """Build every component, add its sensors, assemble the system (the phases before the
         static solution; tests that inspect the built model stop here)."""
@@ -94,23 +81,23 @@ class Simulation:
     def run(self, result: Result) -> None:
         """Assemble, solve the statics, one step at rest and the crossing, then put every component's
         outputs and summary metrics into ``result``."""
-        system, s = self.system, self.case.config["solver"]
+        system, s = self.system, self.case.solver
         self.assemble()
         self.step(0.0, before_static=True)
         system.solve_static()            # dead load of span and train; becomes the initial state
         self.each("after_static")
-        self.dt = s["time_step"]
-        system.solve_dynamic(s["time_step"], s["time_step"], s["spectral_radius"])   # one step at rest
+        self.dt = s.time_step
+        system.solve_dynamic(s.time_step, s.time_step, s.spectral_radius)   # one step at rest
         self.each("after_rest")
         self.each("start")
         system.set_pre_step(self.pre_step)
         if self.correcting:
             system.set_post_newton(self.correct)
-        end_time = self.case.end_time()
+        end_time = s.end_time
         solve_start = _time.perf_counter()
         try:
-            system.solve_dynamic(end_time, s["time_step"], s["spectral_radius"], self.output_step,
-                                 **self.solver_options())
+            system.solve_dynamic(end_time, s.time_step, s.spectral_radius, s.output_step,
+                                 s.discontinuous_iterations, s.discontinuous_tolerance)
         finally:
             result.solver_stats = {**system.solver_statistics(), "solve_time": _time.perf_counter() - solve_start}
         result.time_reached = end_time
@@ -137,6 +124,7 @@ def run(case: Case, name: str = "run", progress=None) -> Result:
     with using_case(case):
         result = _run(case, name, progress)
     result.inputs = dict(case.inputs)
+    result.solver_settings = case.solver.datasets()
     return result
 
 
@@ -150,7 +138,7 @@ def _run(case: Case, name: str, progress) -> Result:
         run_tbi(case, result)
         result.wall_time = _time.perf_counter() - start
         return result
-    if case.config["bridge"]["model"] == "modal" and case.config["train"]["kind"] in ("moving-forces", "hslm"):
+    if case.config["bridge"]["model"] == "modal" and case.config["train"]["kind"] in MODAL_RUN_KINDS:
         from bridgetrain.modal_run import run_modal
         run_modal(case, result)
         result.wall_time = _time.perf_counter() - start

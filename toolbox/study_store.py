@@ -208,7 +208,7 @@ class StudyStore:
             run = dst.create_group("runs").create_group(name)
             run.attrs.update(src["runs"][name].attrs)
             run.attrs["histories"] = SUMMARY_ONLY
-            for key in ("config", "inputs"):
+            for key in ("config", "inputs", "solver"):
                 if key in src["runs"][name]:
                     src.copy(src["runs"][name][key], run)
         os.replace(partial, path)

@@ -58,7 +58,7 @@ HSLM-A1..A10 x 144-419 km/h every 5 km/h (560 runs): at most 2.3 % from 194 km/h
     past 3 % with the former defaults (21 segments, 2 ms modal step, the EN filter's pass edge
     at f_c, the rigid load transfer: up to 5.2 % pointwise, -4.4 % on the peak, the project
     below the reference), now within 3 %: the modal span's defaults are 41 segments and a
-    0.5 ms step (config.default_segments, config.MODAL_STEP), the filter passes up to 1.1 f_c
+    0.5 ms step (config.default_segments, solver_settings.MODAL_STEP), the filter passes up to 1.1 f_c
     (toolbox/signals.py), the load transfer is smooth (models/moving_loads.py). Measured
     (HSLM-A2 164 km/h, the worst): peak -1.9 %, 2.1 % pointwise.
 

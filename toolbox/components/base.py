@@ -34,7 +34,8 @@ if TYPE_CHECKING:
 @dataclass
 class Step:
     """What one time step's updates share: end-of-step time t [s], whether the lagged (slow)
-    updates are due, the step size dt [s] (the state the updates read is the one at t - dt:
+    updates are due (SolverSettings.lagged_update_due: at least its lagged_update_interval, 2 ms,
+    after the last), the step size dt [s] (the state the updates read is the one at t - dt:
     Exudyn calls the pre-step function with the end time, before the step), and the train
     kinematics once computed (predicted x of every train body [m] at t, their current
     x-velocities [m/s], the train speed [m/s])."""

@@ -180,7 +180,7 @@ class PrescribedDrive(Component):
     - what the constraints still carry (suspension and coupler oscillations, the contact's
       tilt forces; about zero on average) is passed, reversed, to the rail under the driven
       wheelsets.
-    Both lag one step (explicit, 0.5 ms), like every per-step load; at constant speed the first
+    Both lag one time step (explicit), like every per-step load; at constant speed the first
     part is zero."""
 
     name = "prescribed_drive"

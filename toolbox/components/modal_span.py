@@ -116,14 +116,8 @@ class ModalSpan(Component):
 
     name = "span"
     update_priority = 0.5       # after the vehicles' kinematics (Step.x_bodies), before the flush
-    # Exudyn's discontinuous iteration re-solves a step while post-Newton errors exceed 1 N; on
-    # the modal span the running gear's sticking friction elements (no element slid or changed
-    # stop state: counted from their outputs) kept returning 100-1000 N between a step's
-    # solutions, so most steps took the 5 solutions allowed (3 wagons, every nonlinear element:
-    # 4.33 per step; 1.22 on the segment span). A 1 kN tolerance (a wheel contact changing
-    # state within 1 um of gap at 1e9 N/m still re-solves) and at most two solutions: 1.00 per
-    # step, 13.2 s -> 8.0 s, no summary value changed beyond 0.1 % (EN 0.2621 -> 0.2618)
-    solver_options = {"discontinuous_iterations": 2, "discontinuous_tolerance": 1.0e3}
+    # its discontinuous-iteration settings (at most 2 solutions of a step, 1 kN): the case's
+    # solver settings (toolbox/solver_settings.py MODAL_DISCONTINUOUS)
 
     def __init__(self, case):
         from bridgetrain.modal_run import modal_model

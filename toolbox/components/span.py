@@ -198,7 +198,7 @@ class Span(Component):
         self.case = case
         self.params = case.span
         self.geometry = span_geometry(self.params)
-        self.gravity = case.config["solver"]["gravity"] if gravity else 0.0
+        self.gravity = case.solver.gravity if gravity else 0.0
         self.rail = None
         if case.config["track"]["rail_coupling"]:
             from bridgetrain.components.rail_track import RailCoupling
@@ -267,7 +267,7 @@ class Span(Component):
             ds[path] = series(path, np.stack([hist(sn) for sn in sensors], axis=1))
         ds["bridge/segments/x"] = series("bridge/segments/x", self.geometry.x_ref.copy())
         x, seg = deck_points(self.geometry)
-        step = self.case.config["solver"]["time_step"]
+        step = self.case.solver.time_step
         dt = float(t[1] - t[0]) if t.size > 1 else step
         acc, ang = ds["bridge/segments/acceleration"].data, ds["bridge/segments/angular_acceleration"].data
         if dt > 1.5 * step:     # outputs every k-th step: interval means, no aliasing (deck_acceleration.py)
@@ -305,7 +305,7 @@ class Span(Component):
         from bridgetrain.static_deflection import static_midspan_deflection
 
         t = ds["time"].data
-        dt = float(t[1] - t[0]) if t.size > 1 else self.case.config["solver"]["time_step"]
+        dt = float(t[1] - t[0]) if t.size > 1 else self.case.solver.time_step
         w = ds["bridge/midspan/displacement"].data
         env, raw = ds["bridge/deck/acceleration_envelope"].data, ds["bridge/deck/acceleration_envelope_raw"].data
         ok = w.shape[0] > 0 and np.all(np.isfinite(env))

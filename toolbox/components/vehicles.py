@@ -32,9 +32,6 @@ declare("Vehicles", "train/connections/{kind}/moment", "N m", ("time", "element"
 declare("Vehicles", "train/couplers/force", "N", ("time", "coupler"),
         "coupler force, longitudinal, tension positive (with clearances: slack and draft gear); attr names")
 
-FREIGHT_OUTPUT_STEP = 2e-3   # s, default sampling of freight-train runs: every k-th step, k h <= 2 ms (>= 500 Hz)
-
-
 @dataclass(frozen=True)
 class Connection:
     """A linear connection of the vehicle spec and its spring-damper object."""
@@ -57,13 +54,7 @@ class Vehicles(Component):
         self.motion = case.motion     # the speed profile (SpeedProfile), read every step
         self.spec, self.coupler_names = vehicle_spec(case.config) if spec is None else (spec, [])
         self.rail_height = case.config["bridge"]["rail_height"]
-        self.gravity = case.config["solver"]["gravity"]
-        out = case.config["solver"]["output_step"]
-        if out > 0 or case.config["train"]["kind"] != "freight":
-            self.output_step = out
-        else:       # the most steps within FREIGHT_OUTPUT_STEP (1.5 ms: every step; 1 ms: every 2nd)
-            h = case.config["solver"]["time_step"]
-            self.output_step = h * max(1, int(FREIGHT_OUTPUT_STEP / h + 1e-9))
+        self.gravity = case.solver.gravity
         self.index = self.spec.body_index()
         self.x0 = np.array([b.position[0] for b in self.spec.bodies])
         self.ws_bodies = np.array([self.index[n] for n in self.spec.wheelsets], dtype=int)

@@ -14,7 +14,8 @@ the convective term x' dz/dx of the train-induced deflection. The track's flexib
 sleeper, ballast) is a spring in series with Hertz in the law, not separate bodies.
 
 ``LinearContact``: the linear law's creep damping follows the speed (braking trains).
-``ProfileContact``: the profile law (nonlinear/profile_contact.py) per lagged update.
+``ProfileContact``: the profile law (nonlinear/profile_contact.py) per lagged update (Step.slow_due:
+at least the lagged-update interval apart, toolbox/solver_settings.py).
 ``RailProfileDamping``: the rate of a vertical rail profile in the contact damping.
 """
 from __future__ import annotations
@@ -116,7 +117,7 @@ class WheelRailContact(Component):
         from bridgetrain.models.irregularities import for_case
         train_length = float(np.asarray(self.case.axle_positions, float)[-1]) + 30.0
         x0 = self.case.config["motion"]["start_position"] - train_length - 20.0
-        x1 = max(float(self.case.motion.position(self.case.end_time())), self.length + train_length) + 20.0
+        x1 = max(float(self.case.motion.position(self.case.solver.end_time)), self.length + train_length) + 20.0
         config, track = self.case.config, self.case.config["track"]
         if track["irregularity"] == "file":    # the case's data of the track file (bridgetrain.inputs)
             from bridgetrain.inputs import read_with

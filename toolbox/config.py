@@ -26,7 +26,7 @@ from bridgetrain.models.supports import fixed_ends, line_letter
 
 from .en1991 import DECK_TYPES
 from .errors import ConfigError, closest
-from .solver_settings import default_time_step
+from .solver_settings import FREIGHT_OUTPUT_STEP, default_time_step
 from .tbi_run import CROSSING_CASES, LOAD_CASES as TBI_LOAD_CASES
 from .units import parse_speed
 
@@ -263,7 +263,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         _k("end_time", "float", 0.0, "s", "simulated time, 0 = until the last axle has left plus after_time", 0.0, 3600.0),
         _k("after_time", "float", 0.5, "s", "free vibration after the last axle has left", 0.0, 600.0),
         _k("spectral_radius", "float", 0.6, "-", "generalized-alpha spectral radius at infinite frequency", 0.0, 1.0),
-        _k("output_step", "float", 0.0, "s", "sampling interval of the outputs, taken to the nearest whole number of time steps; 0 = automatic (every step; for freight trains every k-th step, k the most steps within 2 ms)", 0.0, 10.0),
+        _k("output_step", "float", 0.0, "s", "sampling interval of the outputs, taken to the nearest whole number of time steps; 0 = automatic (every step; for freight trains every k-th step, k the most steps within "
+           f"{1e3 * FREIGHT_OUTPUT_STEP:g} ms)", 0.0, 10.0),
         _k("gravity", "float", G_STANDARD, "m s-2", "gravitational acceleration (dead load; default standard "
            "gravity, the value that converts the wagon masses to axle loads)", 0.0, 100.0),
     ]},

@@ -55,6 +55,7 @@ import numpy as np
 
 from bridgetrain import figures as fg
 from bridgetrain.errors import ConfigError
+from bridgetrain.solver_settings import FREIGHT_OUTPUT_STEP
 
 log = logging.getLogger("bridgetrain")
 UNLOADING_REFERENCE = 0.6   # EN 14363 limit of DeltaQ/Q0 (twist test), shown for reference
@@ -354,6 +355,54 @@ def _study_description(name: str) -> str:
     return study.description.split(":")[0] if study is not None and study.description else "study"
 
 
+def _on_off(value: bool) -> str:
+    return "on" if value else "off"
+
+
+def nonlinear_text(nl: dict) -> str:
+    """The input page's nonlinear elements row, in words: the friction and clearance switches
+    (on/off) and the wheel-rail contact law (the cone, or the wheel profile on its rail)."""
+    wheel = nl["wheel_profile"]
+    if wheel == "cone-1:20":
+        law = "1:20 cone (linear law)"
+    else:
+        rail = os.path.basename(nl["rail_profile_file"]) if nl["rail_profile"] == "file" else nl["rail_profile"]
+        name = f"wheel profile file {os.path.basename(nl['wheel_profile_file'])}" if wheel == "file" else f"{wheel} wheels"
+        law = f"{name} on {rail} rails, inclined {nl['rail_inclination']}"
+    return (f"friction elements {_on_off(nl['friction'])}, clearances {_on_off(nl['clearances'])}; "
+            f"wheel-rail contact: {law}")
+
+
+def bearing_lines_text(case) -> str:
+    """The input page's bearing lines: per line (A at x = 0, B, ...) whether it holds the
+    longitudinal fixed point or slides (per girder where two simply supported girders meet), its
+    substructure's longitudinal stiffness (``[bridge] supports`` stiffness, else
+    bridge.pier_stiffness; 0 = rigid) and, with nonlinear.friction, its sliding bearings'
+    friction coefficient (its own, else nonlinear.bearing_friction): models/supports.py."""
+    from bridgetrain.models.supports import fixed_ends, line_friction, line_letter, line_stiffness
+    p = case.span
+    n_spans = len(p.span_lengths())
+    fixed = fixed_ends(p.supports, n_spans, p.continuous)
+    friction_on = bool(case.config["nonlinear"]["friction"])
+    mu = case.config["nonlinear"]["bearing_friction"]
+    lines = []
+    for line in range(n_spans + 1):
+        girders = [0] if p.continuous or n_spans == 1 else [g for g in (line - 1, line) if 0 <= g < n_spans]
+        held = [(line, g) in fixed for g in girders]
+        if all(held):
+            how = "fixed"
+        elif not any(held):
+            how = "sliding"
+        else:
+            how = ", ".join(f"girder {g + 1} {'fixed' if h else 'sliding'}" for g, h in zip(girders, held))
+        k = line_stiffness(p, line)
+        text = f"{line_letter(line)} {how}, substructure " + (f"{k:.3g} N/m" if k > 0 else "rigid")
+        if friction_on and not all(held):
+            text += f", μ = {line_friction(p, line, mu):g}"
+        lines.append(text)
+    return "; ".join(lines)
+
+
 def _damping_text(case) -> str:
     """The damping ratio and where it comes from (bridge.damping, the preset, given)."""
     from bridgetrain import en1991
@@ -423,8 +472,8 @@ def _input_page(f, case, deck: str):
                             "(Euler-Bernoulli)"),
             ("damping ratio", _damping_text(case)),
             ("deck type", f"{b['deck_type'] or '-'}; EN 1990 A2 deck acceleration limit of a {deck} deck"),
-            ("bearings", f"vertical stiffness {b['bearing_stiffness_vertical']:g} N/m (0 = rigid), substructure "
-                         f"{b['pier_stiffness']:.3g} N/m longitudinal (0 = rigid), bearing spacing {b['bearing_spacing']:g} m")]
+            ("bearings", f"vertical stiffness {b['bearing_stiffness_vertical']:g} N/m (0 = rigid), bearing spacing "
+                         f"{b['bearing_spacing']:g} m; lines (longitudinal): {bearing_lines_text(case)}")]
     # train
     kinds = sorted({r.get("train", {}).get("kind", tr["kind"]) for r in runs} or {tr["kind"]})
     names = sorted({str(r.get("train", {}).get("name", "")) for r in runs if r.get("train", {}).get("name")})
@@ -457,8 +506,7 @@ def _input_page(f, case, deck: str):
                                                         if cfg["motion"]["acceleration"] else "")
               + (", braking" if cfg["braking"]["enabled"] else "")
               + f"; first axle starts at x = {cfg['motion']['start_position']:g} m"),
-             ("nonlinear elements", ", ".join(f"{k} = {v}" for k, v in cfg["nonlinear"].items()
-                                              if k in ("friction", "clearances", "wheel_profile")))]
+             ("nonlinear elements", nonlinear_text(cfg["nonlinear"]))]
     # modes and solver
     if modal and "modes" in s:
         m = s["modes"][()]
@@ -479,7 +527,10 @@ def _input_page(f, case, deck: str):
              ("time step", ", ".join(f"{1e3 * h:g} ms" for h in steps)
               + (" (exact modal integration: the step samples the moving loads)" if modal else
                  f" (generalized-α, spectral radius {sv['spectral_radius']:g})")),
-             ("outputs", f"every {1e3 * sv['output_step']:g} ms" if sv["output_step"] else "output step automatic"),
+             ("outputs", f"every {1e3 * case.solver.output_step:g} ms, every {case.solver.output_every} step(s) "
+                         + ("(solver.output_step)" if sv["output_step"] else
+                            f"(automatic: freight trains every k-th step within {1e3 * FREIGHT_OUTPUT_STEP:g} ms, "
+                            "else every step)")),
              ("simulated time", f"{sv['end_time']:g} s (solver.end_time)" if sv["end_time"] else
               f"until the last axle has left, then {sv['after_time']:g} s of free vibration"),
              ("EN 1991-2", f"α = {cfg['en1991']['alpha']:g}, {cfg['en1991']['phi']} with LM71"),

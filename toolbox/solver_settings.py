@@ -149,8 +149,10 @@ class SolverSettings:
 for _name, _unit, _meaning in (
         ("time_step", "s", "integration time step h (solver.time_step, or its default rule)"),
         ("output_step", "s", "output sampling interval (solver.output_step, or automatic: for freight trains k h "
-                             "within 2 ms, else every step), taken to the nearest whole number of steps"),
-        ("lagged_update_interval", "s", "least time between two rewrites of the profile law's lagged terms"),
+                             f"within {1e3 * FREIGHT_OUTPUT_STEP:g} ms, else every step), taken to the nearest whole "
+                             "number of steps"),
+        ("lagged_update_interval", "s", "least time between two rewrites of the profile law's lagged terms "
+                                        f"({1e3 * LAGGED_UPDATE_INTERVAL:g} ms)"),
         ("spectral_radius", "-", "generalized-alpha spectral radius at infinite frequency"),
         ("discontinuous_iterations", "-", "most solutions of a step in the discontinuous iteration (contacts, stops, "
                                           "friction changing state)"),

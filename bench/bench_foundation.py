@@ -29,8 +29,8 @@ def modal_baseline(case, n_modes: int = 10) -> float:
     j = np.arange(1, n_modes + 1)
     w = (j * math.pi / L) ** 2 * math.sqrt(EI / mu)
     c, k = 2 * zeta * w, w ** 2
-    h = case.config["solver"]["time_step"]
-    n = int(round(case.end_time() / h)) + 1
+    h = case.solver.time_step
+    n = int(round(case.solver.end_time / h)) + 1
     offsets, loads = case.axle_positions, case.axle_loads
     q, qd = np.zeros(n_modes), np.zeros(n_modes)
     qdd = np.zeros(n_modes)
@@ -62,7 +62,7 @@ def main():
     args = ap.parse_args()
     case = bt.Case.from_dict({"train": {"kind": "hslm", "name": "A1"}, "motion": {"speed": "200 km/h"}})
     print(f"machine: {os.cpu_count()} cores; span {case.config['bridge']['preset']}, N = "
-          f"{case.config['bridge']['segments']}, h = {case.config['solver']['time_step']} s, "
+          f"{case.config['bridge']['segments']}, h = {case.solver.time_step} s, "
           f"simulated {case.end_time():.2f} s")
     t_bt, res = timed(bt.run, case)
     t_modal, peak = timed(modal_baseline, case)

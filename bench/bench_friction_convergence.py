@@ -56,7 +56,7 @@ def run(wagons: int, segments: int, step_factor: float, extra: dict) -> dict:
         section, name = key.split(".", 1)
         raw.setdefault(section, {})[name] = _value(value)
     case = bt.Case.from_dict(raw)
-    h = case.config["solver"]["time_step"] * step_factor
+    h = case.solver.time_step * step_factor
     case = case.with_changes({"solver.time_step": h})
     t0 = time.perf_counter()
     r = bt.run(case)

@@ -115,7 +115,7 @@ def main() -> None:
         return
     case = base_case(args.wagons, args.end_time, dict(item.split("=", 1) for item in args.set))
     speed = args.speed / 3.6 if args.speed else resonance_speed(case)
-    h = float(case.config["solver"]["time_step"])
+    h = float(case.solver.time_step)
     folder = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="bench_irregularity_"))
     folder.mkdir(parents=True, exist_ok=True)
     print(f"{args.wagons} x 12-132-loaded, {SPECTRUM}, variant {VARIANT} (every nonlinear element), "

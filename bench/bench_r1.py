@@ -79,7 +79,7 @@ def run(nonlinear: bool, h: float | None = None, end_time: float = 0.0, model: s
     wall = time.perf_counter() - t0
     st = result.solver_stats
     steps = max(st["steps"], 1)
-    return {"h": case.config["solver"]["time_step"], "wall": wall, "sim": float(result["time"][-1]),
+    return {"h": case.solver.time_step, "wall": wall, "sim": float(result["time"][-1]),
             "python": spent["python"], "newton": st["newton_iterations"] / steps, "jac": st["jacobian_updates"],
             "alloc": float(np.max(allocations() - a0)) / steps, "rebuild": spent["rebuild_alloc"] / steps,
             "warned": any("memory allocations" in m for m in sim.system.messages),

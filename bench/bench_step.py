@@ -48,7 +48,7 @@ CASES = {
 
 
 def default_step(raw: dict) -> float:
-    return bt.Case.from_dict(raw).config["solver"]["time_step"]
+    return bt.Case.from_dict(raw).solver.time_step
 
 
 def run(raw: dict, h: float) -> dict:

@@ -41,7 +41,7 @@ def main():
         bt.run(mf)
         wall_mf = time.perf_counter() - t0
         st = r.solver_stats
-        print(f"{n:>6} {case.config['solver']['time_step']:>7.0e} {case.end_time():>8.2f} {wall:>9.2f} {wall / case.end_time():>9.2f} "
+        print(f"{n:>6} {case.solver.time_step:>7.0e} {case.end_time():>8.2f} {wall:>9.2f} {wall / case.end_time():>9.2f} "
               f"{st['newton_iterations'] / st['steps']:>12.2f} {st['jacobian_updates']:>8d} {wall_mf:>22.2f} {wall / wall_mf:>6.1f}")
     if args.quick:
         return

@@ -519,14 +519,14 @@ def _input_page(f, case, deck: str):
         used = f"bridge.modes = {b['modes'] or 'automatic'}"
     else:
         used = f"none: the segment span is integrated in all its {6 * seg} coordinates (no modal reduction)"
-    steps = sorted({float(r.get("solver", {}).get("time_step", cfg["solver"]["time_step"])) for r in runs}
-                   or {cfg["solver"]["time_step"]})
+    steps = sorted({float(r.get("solver", {}).get("time_step", case.solver.time_step)) for r in runs}
+                   or {case.solver.time_step})
     sv = cfg["solver"]
     rows += [("Analysis", None),
              ("modes used", used + "; the mode shapes page shows the span's 4 lowest modes"),
              ("time step", ", ".join(f"{1e3 * h:g} ms" for h in steps)
               + (" (exact modal integration: the step samples the moving loads)" if modal else
-                 f" (generalized-α, spectral radius {sv['spectral_radius']:g})")),
+                 f" (generalized-α, spectral radius {case.solver.spectral_radius:g})")),
              ("outputs", f"every {1e3 * case.solver.output_step:g} ms, every {case.solver.output_every} step(s) "
                          + ("(solver.output_step)" if sv["output_step"] else
                             f"(automatic: freight trains every k-th step within {1e3 * FREIGHT_OUTPUT_STEP:g} ms, "

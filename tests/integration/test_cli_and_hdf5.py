@@ -52,6 +52,12 @@ def test_run_writes_the_documented_layout(tmp_path):
         assert g["bridge/supports/force"].shape == (n, 6, 3)
         assert list(g["bridge/supports/force"].attrs["names"]) == ["A_left", "A_right", "A_guide", "B_left", "B_right", "B_guide"]
         assert g["bridge/midspan/displacement"].dims[0][0] == g["time"]  # time is a dimension scale
+        # the solver settings the run used (bridgetrain.solver_settings), each with its unit
+        settings = case.solver
+        assert g["solver/time_step"][()] == settings.time_step == 5e-4 and g["solver/time_step"].attrs["units"] == "s"
+        assert g["solver/output_step"][()] == settings.output_step and g["solver/end_time"][()] == 1.0
+        assert g["solver/discontinuous_tolerance"].attrs["units"] == "N"
+        assert g["solver/lagged_update_interval"][()] == 2e-3
 
         def all_units(name, obj):
             if isinstance(obj, h5py.Dataset) and name not in ("config",) and not name.endswith("/config"):

@@ -33,6 +33,7 @@ def fake(name: str) -> Result:
     r.datasets["time"] = series("time", np.linspace(0.0, 0.1, 5))
     r.datasets["bridge/midspan/displacement"] = series("bridge/midspan/displacement", np.full((5, 3), -d))
     r.summary = {"max_deflection": d, "max_acceleration": a, "max_acceleration_en1990": en}
+    r.solver_settings = CASE.solver.datasets()
     return r
 
 
@@ -44,6 +45,7 @@ def kept_on_disk(store: StudyStore) -> set:
             has = "time" in run
             assert has == (run.attrs.get("histories", "") != SUMMARY_ONLY)
             assert "config" in run and f["summary/max_deflection"].shape == (1,)
+            assert run["solver/time_step"][()] == CASE.solver.time_step     # with or without the histories
             out |= {name} if has else set()
     return out
 

@@ -29,6 +29,7 @@ class Simulation:
 
     def __init__(self, case: Case, progress=None):
         self.case, self.progress = case, progress
+        self.settings = case.solver     # time step, output step, lagged-update interval, ... (solver_settings.py)
         self.system = System()
         self.ctx = Context(case)
         self.components = components_for(case)
@@ -49,7 +50,7 @@ class Simulation:
         """One step's updates: every component (those flagged ``updates_before_static`` only,
         before the statics), then their end-of-step work, then the system's index lists; the lagged
         updates are due as the case's solver settings say (SolverSettings.lagged_update_due)."""
-        slow = self.case.solver.lagged_update_due(t, self.last_slow)
+        slow = self.settings.lagged_update_due(t, self.last_slow)
         if slow:
             self.last_slow = t
         step = Step(t, slow, 0.0 if before_static else self.dt)
@@ -81,7 +82,7 @@ class Simulation:
     def run(self, result: Result) -> None:
         """Assemble, solve the statics, one step at rest and the crossing, then put every component's
         outputs and summary metrics into ``result``."""
-        system, s = self.system, self.case.solver
+        system, s = self.system, self.settings
         self.assemble()
         self.step(0.0, before_static=True)
         system.solve_static()            # dead load of span and train; becomes the initial state

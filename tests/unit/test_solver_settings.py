@@ -101,6 +101,9 @@ def test_resolved_once_and_immutable():
     ({"solver": {"time_step": 0.004}},
      "solver.time_step = 0.004: at most 0.0025 s = 1/(100 n0) to resolve the first vertical mode (n0 = 4 Hz)"),
     ({"solver": {"output_step": -1.0}}, "solver.output_step = -1.0: a number [s], >= 0 and <= 10"),
+    ({"solver": {"end_time": 3600.0, "time_step": 1e-6}},
+     "solver.time_step = 1e-06: a step that gives at most 1e+08 steps over the run (solver.end_time or the crossing: "
+     "3600 s; here 3.6e+09 steps)"),
 ])
 def test_bad_values_refused_as_before(raw, message, capsys, tmp_path):
     with pytest.raises(ConfigError) as err:

@@ -63,6 +63,8 @@ metric("ModalSpan", "modes", "-", "number of modes of the modal span (bridge.mod
 CARRIER_MASS = 1.0        # kg, each rail carrier (negligible: its inertia load is in the span load)
 CARRIER_INERTIA = 0.1     # kg m2, about each axis
 ROW_GRID = 0.02           # m, grid of the carriers' row table
+# this component's numerics, in time steps (not solver settings, toolbox/solver_settings.py: they
+# change how fast a step is computed, not which steps are computed or sampled)
 FAR_INTERVAL = 10         # steps between offset writes of carriers far from the span (their rows are 0)
 JACOBIAN_INTERVAL = 10    # steps between Newton Jacobian updates while rows change (measured, bench/bench_r1.py)
 

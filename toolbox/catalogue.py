@@ -73,6 +73,7 @@ def load_all() -> None:
     import bridgetrain.declarations.components.vehicles  # noqa: F401
     import bridgetrain.declarations.components.wheel_rail  # noqa: F401
     import bridgetrain.declarations.fatigue  # noqa: F401
+    import bridgetrain.declarations.solver_settings  # noqa: F401
     import bridgetrain.declarations.studies.accelerating  # noqa: F401
     import bridgetrain.declarations.studies.braking  # noqa: F401
     import bridgetrain.declarations.studies.hslm  # noqa: F401

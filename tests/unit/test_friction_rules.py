@@ -103,7 +103,7 @@ def test_step_limits_predict_correct_and_log():
     state = {"t": 0.0, "normal": np.array([100.0, 200.0]), "sliding": np.array([True, False])}
     written = {}
     system = SimpleNamespace(time=lambda: state["t"], friction_sliding=lambda els: state["sliding"],
-                             set_friction_limit=lambda el, limit: written.__setitem__(el, limit))
+                             set_friction_limits=lambda els, limits: written.update(zip(els, limits)))
     lim = StepLimits(["a", "b"], lambda s: 0.5 * state["normal"])
     lim.predict(system)                        # before the statics: the current state's limits
     assert written == {"a": 50.0, "b": 100.0}
@@ -118,5 +118,10 @@ def test_step_limits_predict_correct_and_log():
     assert lim.correct(system) == pytest.approx(10.0)         # a second solve of the step: 65
     lim.predict(system)                        # next pre-step: accepted (65, 130) at 2 ms; 2 x 65 - 55 = 75
     assert written["a"] == pytest.approx(75.0) and written["b"] == pytest.approx(150.0)
+    state["t"] = 0.003
+    written.clear()
+    state["normal"] = np.array([150.0 + 1e-3, 300.0])        # a: 75.0005, within WRITE_TOLERANCE of 75
+    assert lim.correct(system) == pytest.approx(5e-4)         # the change is reported, not written
+    assert written == {}
     held = lim.limits_at(np.array([0.0, 0.0015, 0.002, 0.0025]))
     assert held[:, 0] == pytest.approx([50.0, 55.0, 65.0, 65.0])

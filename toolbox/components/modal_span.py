@@ -59,6 +59,8 @@ from bridgetrain.models.rail_line import grid_interpolate
 CARRIER_MASS = 1.0        # kg, each rail carrier (negligible: its inertia load is in the span load)
 CARRIER_INERTIA = 0.1     # kg m2, about each axis
 ROW_GRID = 0.02           # m, grid of the carriers' row table
+# this component's numerics, in time steps (not solver settings, toolbox/solver_settings.py: they
+# change how fast a step is computed, not which steps are computed or sampled)
 FAR_INTERVAL = 10         # steps between offset writes of carriers far from the span (their rows are 0)
 JACOBIAN_INTERVAL = 10    # steps between Newton Jacobian updates while rows change (measured, bench/bench_r1.py)
 
@@ -112,14 +114,8 @@ class ModalSpan(Component):
 
     name = "span"
     update_priority = 0.5       # after the vehicles' kinematics (Step.x_bodies), before the flush
-    # Exudyn's discontinuous iteration re-solves a step while post-Newton errors exceed 1 N; on
-    # the modal span the running gear's sticking friction elements (no element slid or changed
-    # stop state: counted from their outputs) kept returning 100-1000 N between a step's
-    # solutions, so most steps took the 5 solutions allowed (3 wagons, every nonlinear element:
-    # 4.33 per step; 1.22 on the segment span). A 1 kN tolerance (a wheel contact changing
-    # state within 1 um of gap at 1e9 N/m still re-solves) and at most two solutions: 1.00 per
-    # step, 13.2 s -> 8.0 s, no summary value changed beyond 0.1 % (EN 0.2621 -> 0.2618)
-    solver_options = {"discontinuous_iterations": 2, "discontinuous_tolerance": 1.0e3}
+    # its discontinuous-iteration settings (at most 2 solutions of a step, 1 kN): the case's
+    # solver settings (toolbox/solver_settings.py MODAL_DISCONTINUOUS)
 
     def __init__(self, case):
         from bridgetrain.modal_run import modal_model

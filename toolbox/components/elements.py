@@ -195,8 +195,8 @@ class FrictionElements(Component):
 
     def compute_limits(self, system) -> np.ndarray:
         """Each element's limit from its rule at its source's current normal force [N] (N m)."""
-        normal = np.array(self.read(system, "force"))
-        closing = np.array(self.read(system, "rate", signed=True)) > 0.0 \
+        normal = self.read(system, "force")
+        closing = self.read(system, "rate", signed=True) > 0.0 \
             if any(e.uses_closing for e in self.elements) else None
         new = np.empty(len(self.elements))
         for g in self.groups:
@@ -217,19 +217,21 @@ class FrictionElements(Component):
             groups.setdefault((getattr(src, which), src.component), []).append(i)
         return [(var, comp, idx, [self.sources[i].obj for i in idx]) for (var, comp), idx in groups.items()]
 
-    def read(self, system, which: str, signed: bool = False) -> list:
+    def read(self, system, which: str, signed: bool = False) -> np.ndarray:
         """The sources' current normal forces (|.|) or vertical rates (only the sources of rules
         that use them), one per unique source, read one output type at a time."""
         if which not in self._read_plan:
             wanted = range(len(self.sources)) if which == "force" else \
                 sorted({e.source for e in self.elements if e.uses_closing})
             self._read_plan[which] = self._groups(which, wanted)
-        out = [0.0] * len(self.sources)
+        out = np.zeros(len(self.sources))
         for variable, component, idx, objects in self._read_plan[which]:
-            for i, value in zip(idx, system.outputs(objects, variable)):
-                value = float(value[component] if component is not None else value)
-                out[i] = value if signed else abs(value)
-        return out
+            values = system.outputs(objects, variable)
+            if isinstance(values, np.ndarray):      # (n, 3) of linear spring-dampers, from the state
+                out[idx] = values[:, component] if component is not None else values[:, 0]
+            else:
+                out[idx] = [float(v[component] if component is not None else v) for v in values]
+        return out if signed else np.abs(out)
 
     def update(self, system, step) -> None:
         self.limits.predict(system)

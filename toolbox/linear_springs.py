@@ -1,12 +1,12 @@
-"""The fixed 6-DOF spring-dampers between rigid-body frames as one sparse linear element.
+"""Fixed 6-DOF spring-dampers between rigid-body frames as one sparse linear element: the
+span's links and its mass-proportional dampers (models/span.py builds them with
+``small_rotations=True``).
 
-Every spring-damper whose matrices and frames stay fixed during the run (the span's links and
-dampers, the vehicles' suspension, centre plate and side-bearer springs) acts with its law
-linearised at the reference configuration (every node at its reference position, identity
-rotation; the two frames of a spring-damper at one point there):
+Each acts with its law linearised at the reference configuration (every node at its
+reference position, identity rotation; the two frames of a spring-damper at one point there):
 
     w_k = C_k q = (u_b + theta_b x l_b - u_a - theta_a x l_a,  theta_b - theta_a)      (6,)
-    f_k = K_k w_k + D_k C_k q_t        (force [N], torque [N m], reference = frame-0 axes)
+    f_k = K_k w_k + D_k C_k q_t        (force [N], torque [N m], reference axes)
 
 (u, theta: translation [m] and Tait-Bryan angles [rad] of the nodes of bodies a and b, l the
 frames' local points [m]), and on the coordinates as -C_k^T f_k. The system gets the constant
@@ -14,15 +14,21 @@ sparse K = sum_k C_k^T K_k C_k and D = sum_k C_k^T D_k C_k (Exudyn ObjectGeneric
 
 Against Exudyn's ObjectConnectorRigidBodySpringDamper (force in frame-0 axes as they rotate,
 Tait-Bryan angles of the relative rotation, arms A l): equal to first order in the rotations.
-Left out is what is second order: the turning of a preloaded spring's force with frame 0
-(|f| theta: 100 N of a 100 kN suspension load at 1 mrad) and the arms' shortening (|K| |l|
-theta^2 / 2, which the connector turns into a spurious axial force of the span's links: 2.9 kN
-at the default span's bearings under dead load, none here, as in beam theory). The rotations
-of every body here are below 0.01 rad (the wheelsets' spin is a creepage, not a rotation).
+Left out is what is second order, and with it the geometric stiffness of a preloaded
+connection: the turning of its force with frame 0, the moment of its force about a turned arm
+(P-delta), the arms' shortening, which the connector turns into an axial force. For the span's
+links this is below 1e-5 of their stiffness (shear 1.5 MN on a 0.8 m arm against EI/d ~ 1e11
+N m/rad; the dead-load moment against GJ/d: 1e-3), and the exact connector's axial force of
+2.9 kN under dead load at the default span's bearings (its arms' shortening) is not there, as
+in beam theory. Not for the vehicles' suspension: a preloaded spring under a high body is a
+P-delta problem (measured: a 40 t body on a spring 1.5 m below its COG rocks at +0.4 %, the
+coupled pair of wagons' longitudinal mode +2.3 %, the EN deck acceleration of the regression
+case traction-2 +14 %); those stay Exudyn connectors.
 
-Why one item (issue 29): 230 spring-damper items of R1 cost Exudyn 0.7 us each per residual
-and 5.7 us each per Jacobian; one sparse matrix-vector product costs less than a third of it,
-measured in bench/bench_linear_springs.py. Pure numpy/scipy: toolbox/system.py builds the item.
+Why one item (issue 29): each connector item costs Exudyn 0.7 us per residual and 5.7 us per
+Jacobian; one sparse matrix-vector product for all of them costs less (R1's solve 12 % less
+for the span's 41; bench/bench_performance.py). Pure numpy/scipy: toolbox/system.py builds
+the item.
 """
 from __future__ import annotations
 

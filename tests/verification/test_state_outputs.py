@@ -5,8 +5,8 @@ The rigid-body nodes' displacement, velocity, acceleration, angles, angular velo
 acceleration, the modal coordinates, and the force and torque of every fixed spring-damper
 (span links, suspension, bearings) are served from the recorded q, q_t, q_tt instead of Exudyn
 sensors; each gets an Exudyn sensor twin here, and the histories and the static values must
-agree. The linear spring-dampers (toolbox/linear_springs.py: the span's links and dampers,
-the vehicles' connections) are no Exudyn item of their own: their twin is their law written
+agree. The linear spring-dampers (toolbox/linear_springs.py: the span's links and dampers) are
+no Exudyn item of their own: their twin is their law written
 out here from the recorded node coordinates, f = K w + D w_t with w = (u_b + theta_b x l_b -
 u_a - theta_a x l_a, theta_b - theta_a), same tolerance. Tolerance 1e-9 of each history's largest value: the formulas are Exudyn's own, so only
 round-off differs (products in another order, positions of ~1e2 m differenced to ~1e-4 m:
@@ -103,7 +103,9 @@ def linear_law(system, obj: int) -> np.ndarray:
 def test_recorded_outputs_equal_exudyn_sensors(name, monkeypatch):
     system, twins, statics, linear = run_with_twins(CASES[name], monkeypatch)
     kinds = {label for _, _, label in twins} | {f"linear {variable}" for _, _, variable in linear}
-    assert {"node Displacement", "node Rotation", "linear ForceLocal", "linear TorqueLocal"} <= kinds, kinds
+    assert {"node Displacement", "node Rotation", "spring-damper ForceLocal", "spring-damper TorqueLocal"} <= kinds, kinds
+    if name != "modal-span":     # the span's links and dampers (the modal span's are in its modal solution)
+        assert {"linear ForceLocal", "linear TorqueLocal"} <= kinds, kinds
     for handle, obj, variable in linear:
         recorded = system.history(handle)[1]
         law = linear_law(system, obj)[:, :3] if variable == "ForceLocal" else linear_law(system, obj)[:, 3:]

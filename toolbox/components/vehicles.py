@@ -80,7 +80,7 @@ class Vehicles(Component):
                 continue
             m0, m1 = self.frames(system, c.body0, c.body1, c.position)
             self.connections.append(Connection(c, system.add_spring_damper(m0, m1, np.diag(c.stiffness),
-                                                                           np.diag(c.damping), small_rotations=True)))
+                                                                           np.diag(c.damping))))
         self.connection_of = {c.spec.name: c.index for c in self.connections}
         ctx.parts["vehicles"] = self
 

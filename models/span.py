@@ -450,10 +450,10 @@ def add_span(system, p: SpanParameters, geometry: SpanGeometry, gravity: float) 
             # mass-proportional part alpha*M, lumped at the reference point
             gmark = system.add_frame(h.ground, [float(x), 0, 0])
             c = alpha * np.diag([geometry.masses[i]] * 3 + list(np.diag(J)))
-            h.dampers.append(system.add_spring_damper(gmark, marker, np.zeros((6, 6)), c, small_rotations=True))
+            h.dampers.append(system.add_spring_damper(gmark, marker, np.zeros((6, 6)), c))
     for (i0, i1), (a, b), k in zip(geometry.pairs, geometry.link_offsets, link_stiffnesses(p, geometry)):
         m0 = system.add_frame(h.bodies[i0], [float(a), 0, 0])
         m1 = system.add_frame(h.bodies[i1], [float(b), 0, 0])
         K = np.diag(k)
-        h.links.append(system.add_spring_damper(m0, m1, K, beta * K, small_rotations=True))
+        h.links.append(system.add_spring_damper(m0, m1, K, beta * K))
     return h

@@ -146,10 +146,7 @@ class RecordedSensors:
     spring-damper whose matrices or frames change while it records is refused (the history
     would mix two connectors)."""
 
-    def __init__(self, linear_forces=None):
-        # linear_forces(obj, q, v) -> (n, 6): the law of a linear spring-damper (an id < 0,
-        # toolbox/linear_springs.py), given by the system layer
-        self.linear_forces = linear_forces
+    def __init__(self):
         self.nodes: dict[int, tuple] = {}      # node -> ("rxyz", reference position, reference rotation) or ("generic", size)
         self.body_node: dict[int, int | None] = {}    # body -> its node (None: a ground at the origin)
         self.frames: dict[int, tuple] = {}     # frame marker -> (body, local)
@@ -233,8 +230,6 @@ class RecordedSensors:
 
     def spring_forces(self, obj: int, q, v, matrices) -> np.ndarray:
         """(n, 6) force and torque of spring-damper ``obj`` for states q, v (n, n_ode2)."""
-        if obj < 0 and self.linear_forces is not None:     # one of the linear spring-dampers
-            return self.linear_forces(obj, q, v)
         k, c, offset = matrices(obj)
         frames = []
         for marker in self.springs[obj]:

@@ -26,7 +26,6 @@ import exudyn.itemInterface as ei
 import numpy as np
 
 from bridgetrain.errors import SolverError
-from bridgetrain.linear_springs import FrameOnNode, LinearSprings
 from bridgetrain.state_outputs import RecordedSensors
 
 _OVT = exu.OutputVariableType
@@ -147,34 +146,6 @@ class _FrictionTable:
         self.anchor_index = np.array([i[1] for i in ltg], dtype=int)
 
 
-def _linear_id(index: int) -> int:
-    """The id (< 0) of linear spring-damper ``index`` of the system's table."""
-    return -int(index) - 1
-
-
-def _linear_index(obj: int) -> int:
-    """The table index of linear spring-damper id ``obj`` (< 0)."""
-    return -int(obj) - 1
-
-
-# per output variable of a linear spring-damper: (its rows of the six, operator on q, on q_t)
-_LINEAR_OUTPUTS = {"ForceLocal": (np.arange(3), "kc", "dc"), "TorqueLocal": (np.arange(3, 6), "kc", "dc"),
-                   "DisplacementLocal": (np.arange(3), "c", None), "RotationLocal": (np.arange(3, 6), "c", None),
-                   "VelocityLocal": (np.arange(3), None, "c")}
-
-
-def _sparse_container(matrix, size: int):
-    """An Exudyn MatrixContainer (sparse triplets, size x size) of a scipy matrix (None: empty)."""
-    container = exu.MatrixContainer()
-    if matrix is None:
-        triplets = np.zeros((0, 3))
-    else:
-        coo = matrix.tocoo()
-        triplets = np.column_stack([coo.row, coo.col, coo.data])
-    container.SetWithSparseMatrix(triplets, numberOfRows=size, numberOfColumns=size, useDenseMatrix=False)
-    return container
-
-
 def _floats(values) -> list[float]:
     if isinstance(values, np.ndarray):
         return values.astype(float).tolist()
@@ -191,11 +162,7 @@ class System:
         self._interrupted = False
         self._indices: dict = {}        # cached coordinate indices of contacts and constraints (after assemble)
         self.messages: list[str] = []   # what Exudyn printed while solving (kept, never shown)
-        self._linear = LinearSprings()  # the fixed spring-dampers: one linear item (ids < 0, _linear_id)
-        self._linear_object = None      # its Exudyn ObjectGenericODE2 (after assembly)
-        self._linear_reads: dict = {}   # cached rows of the linear outputs per list of ids (outputs)
-        self._linear_changed = False    # their matrices changed after assembly, not yet written
-        self._recorded = RecordedSensors(self._linear_spring_forces)   # sensors served from the recorded state
+        self._recorded = RecordedSensors()   # node and spring-damper sensors served from the recorded state
         self._time_sensor = None        # the Exudyn sensor whose times the recorded sensors share
         self._last_written = None       # Exudyn's time of its last sensor write, as last seen
         self._pre_step = None           # the function given to set_pre_step
@@ -254,25 +221,12 @@ class System:
         return self.mbs.AddLoad(ei.LoadTorqueVector(markerNumber=int(marker), loadVector=_floats(vector),
                                                     bodyFixed=bool(body_fixed)))
 
-    def add_spring_damper(self, frame0: int, frame1: int, stiffness, damping, fixed: bool = True,
-                          small_rotations: bool = False) -> int:
+    def add_spring_damper(self, frame0: int, frame1: int, stiffness, damping, fixed: bool = True) -> int:
         """A 6-DOF linear spring-damper between two frames: force and moment = K (u, phi) + D rates,
         K and D (6, 6) in frame-0 axes [N/m, N m/rad, ...]; its object. ``fixed``: its matrices
         and frames stay as they are during the dynamic run (then its force and torque sensors
         are computed from the recorded state, toolbox/state_outputs.py); False for one rewritten
-        during the run (e.g. a creep connector on a moving rail point). Exudyn's
-        RigidBodySpringDamper, geometrically exact; with ``small_rotations`` (fixed, between
-        rigid-body frames at one point) one of the system's linear spring-dampers instead
-        (toolbox/linear_springs.py: its law linearised at the reference configuration, all of
-        them one sparse Exudyn item; its id < 0)."""
-        rec = self._recorded
-        if fixed and small_rotations and int(frame0) in rec.frames and int(frame1) in rec.frames:
-            obj = _linear_id(self._linear.add(self._frame_on_node(int(frame0)), self._frame_on_node(int(frame1)),
-                                              stiffness, damping))
-            rec.springs[obj] = (int(frame0), int(frame1))
-            for f in (int(frame0), int(frame1)):
-                rec.frame_springs.setdefault(f, set()).add(obj)
-            return obj
+        during the run (e.g. a creep connector on a moving rail point)."""
         obj = self.mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
             markerNumbers=[int(frame0), int(frame1)], stiffness=np.asarray(stiffness, dtype=float),
             damping=np.asarray(damping, dtype=float)))
@@ -282,74 +236,6 @@ class System:
             for f in (int(frame0), int(frame1)):
                 rec.frame_springs.setdefault(f, set()).add(int(obj))
         return obj
-
-    def _frame_on_node(self, frame: int) -> FrameOnNode:
-        """A recorded frame marker as the linear spring-dampers see it."""
-        body, local = self._recorded.frames[frame]
-        node = self._recorded.body_node[body]
-        origin = np.zeros(3) if node is None else np.asarray(self._recorded.nodes[node][1], dtype=float)
-        return FrameOnNode(node, np.asarray(local, dtype=float), origin + np.asarray(local, dtype=float))
-
-    def _write_linear_springs(self) -> None:
-        """The linear spring-dampers' K and D into their Exudyn item (made at the first call,
-        before assembly; rewritten after a change of their matrices, with a new Jacobian).
-
-        The item declares an analytic Jacobian by a user function that adds nothing: Exudyn
-        then adds factor_ODE2 K + factor_ODE2_t D itself (CObjectGenericODE2::
-        ComputeJacobianODE2_ODE2 appends the constant matrices after the user function);
-        without it Exudyn differentiates the item numerically, one residual of the whole item
-        per coordinate at every Jacobian update (tests/verification/test_linear_springs.py
-        checks the linearised system against C^T K C)."""
-        nodes, k, d = self._linear.system_matrices()
-        n = 6 * len(nodes)
-        if self._linear_object is None:
-            empty = _sparse_container(None, n)
-
-            def analytic_jacobian(_mbs, _t, _item, _q, _q_t, _f, _f_t):
-                return empty
-            self._linear_jacobian = analytic_jacobian     # held here: Exudyn keeps a reference only
-            self._linear_nodes = nodes
-            self._linear_object = self.mbs.AddObject(ei.ObjectGenericODE2(
-                nodeNumbers=[int(nd) for nd in nodes], massMatrix=_sparse_container(None, n),
-                stiffnessMatrix=_sparse_container(k, n), dampingMatrix=_sparse_container(d, n),
-                jacobianUserFunction=analytic_jacobian))
-            return
-        if nodes != self._linear_nodes:
-            raise RuntimeError("linear spring-dampers added after assembly")
-        self.mbs.SetObjectParameter(self._linear_object, "stiffnessMatrix", _sparse_container(k, n))
-        self.mbs.SetObjectParameter(self._linear_object, "dampingMatrix", _sparse_container(d, n))
-        self._linear_reads = {}
-        self.request_jacobian()
-
-    def _flush_linear_springs(self) -> None:
-        """Write the linear spring-dampers' matrices if they changed since assembly (before a solve)."""
-        if self._linear_changed and self._linear_object is not None:
-            self._write_linear_springs()
-        self._linear_changed = False
-
-    def _linear_spring_forces(self, obj: int, q, v) -> np.ndarray:
-        """(n, 6) force [N] and torque [N m] of linear spring-damper ``obj`` at states q, v (n, n_ode2)."""
-        return self._linear.forces([_linear_index(obj)], q, v, self._recorded.index)[:, 0, :]
-
-    def _linear_outputs(self, objects, variable: str) -> np.ndarray:
-        """(len(objects), 3) ``variable`` (ForceLocal, TorqueLocal [N, N m], DisplacementLocal,
-        VelocityLocal [m, m/s], RotationLocal [rad]) of linear spring-dampers in the current state."""
-        key = (id(objects), variable)
-        entry = self._linear_reads.get(key)
-        if entry is None or entry[0] is not objects:
-            c, kc, dc = self._linear.operators(self._recorded.index, self.coordinates().size)
-            part, on_q, on_v = _LINEAR_OUTPUTS[variable]
-            rows = (6 * np.array([_linear_index(o) for o in objects], dtype=int)[:, None] + part).ravel()
-            mats = {"c": c, "kc": kc, "dc": dc}
-            entry = self._linear_reads[key] = (objects, mats[on_q][rows] if on_q else None,
-                                               mats[on_v][rows] if on_v else None)
-        _objects, a_q, a_v = entry
-        out = np.zeros(3 * len(objects))
-        if a_q is not None:
-            out += a_q @ self.coordinates()
-        if a_v is not None:
-            out += a_v @ self.velocities()
-        return out.reshape(-1, 3)
 
     def add_joint(self, frame0: int, frame1: int, constrained) -> int:
         """A rigid joint holding the translations (first three) and rotations (last three) flagged
@@ -510,9 +396,6 @@ class System:
 
     def connector_matrices(self, obj: int) -> tuple[np.ndarray, np.ndarray]:
         """(stiffness, damping) of a spring-damper."""
-        if int(obj) < 0:
-            index = _linear_index(obj)
-            return self._linear.stiffness[index].copy(), self._linear.damping[index].copy()
         k = np.asarray(self.mbs.GetObjectParameter(int(obj), "stiffness"), dtype=float).copy()
         c = np.asarray(self.mbs.GetObjectParameter(int(obj), "damping"), dtype=float).copy()
         return k, c
@@ -520,19 +403,11 @@ class System:
     def set_stiffness(self, obj: int, stiffness) -> None:
         """New stiffness (6, 6) of a spring-damper."""
         self._recorded.changed(obj=obj)
-        if int(obj) < 0:
-            self._linear.set_matrices(_linear_index(obj), stiffness=stiffness)
-            self._linear_changed, self._linear_reads = True, {}   # written before the next solve (_flush_linear_springs)
-            return
         self.mbs.SetObjectParameter(int(obj), "stiffness", np.asarray(stiffness, dtype=float))
 
     def set_damping(self, obj: int, damping) -> None:
         """New damping (6, 6) of a spring-damper."""
         self._recorded.changed(obj=obj)
-        if int(obj) < 0:
-            self._linear.set_matrices(_linear_index(obj), damping=damping)
-            self._linear_changed, self._linear_reads = True, {}
-            return
         self.mbs.SetObjectParameter(int(obj), "damping", np.asarray(damping, dtype=float))
 
     def set_contact_stiffness(self, contact: UnilateralContact, stiffness: float) -> None:
@@ -628,18 +503,10 @@ class System:
 
     def output(self, obj: int, variable: str):
         """An object's output (``variable`` an Exudyn output name, e.g. "ForceLocal", "Distance")."""
-        if int(obj) < 0:
-            return self._linear_outputs([obj], variable)[0]
         return self.mbs.GetObjectOutput(obj, _VAR[variable])
 
-    def outputs(self, objects, variable: str) -> list | np.ndarray:
-        """``output`` of many objects at once (one lookup of the variable, no per-call overhead);
-        of linear spring-dampers (all ids < 0) one array (n, 3) from the state."""
-        linear = [int(o) < 0 for o in objects]
-        if linear and all(linear):
-            return self._linear_outputs(objects, variable)
-        if any(linear):
-            return [self.output(o, variable) for o in objects]
+    def outputs(self, objects, variable: str) -> list:
+        """``output`` of many objects at once (one lookup of the variable, no per-call overhead)."""
         get, var = self.mbs.GetObjectOutput, _VAR[variable]
         return [get(o, var) for o in objects]
 
@@ -732,8 +599,6 @@ class System:
         handle = self._recorded.spring_sensor(obj, variable)
         if handle is not None:
             return handle
-        if int(obj) < 0:
-            raise ValueError(f"a linear spring-damper has no sensor of {variable} (ForceLocal and TorqueLocal only)")
         return self.mbs.AddSensor(ei.SensorObject(
             objectNumber=int(obj), outputVariableType=_VAR[variable], storeInternal=True, writeToFile=False))
 
@@ -761,8 +626,6 @@ class System:
     def _spring_matrices(self, obj: int):
         """(stiffness, damping, offset) of a spring-damper as Exudyn has them now."""
         k, c = self.connector_matrices(obj)
-        if int(obj) < 0:
-            return k, c, np.zeros(6)
         return k, c, np.asarray(self.mbs.GetObjectParameter(int(obj), "offset"), dtype=float)
 
     def _record_if_written(self) -> None:
@@ -785,8 +648,6 @@ class System:
             node = next(iter(rec.nodes))
             self._time_sensor = self.mbs.AddSensor(ei.SensorNode(
                 nodeNumber=node, outputVariableType=_VAR["Coordinates"], storeInternal=True, writeToFile=False))
-        if len(self._linear) and self._linear_object is None:
-            self._write_linear_springs()
         self.mbs.Assemble()
         rec.index = {n: int(self.mbs.GetNodeODE2Index(n)) for n in rec.nodes}
 
@@ -956,8 +817,7 @@ class System:
         self.mbs.SetPreStepUserFunction(0)
         self.mbs.SetPostNewtonUserFunction(0)
         self._container.Reset()
-        self._recorded = RecordedSensors(self._linear_spring_forces)     # the recorded state goes with the system
-        self._linear.maps = self._linear._forces_of = None      # and the outputs computed from it
+        self._recorded = RecordedSensors()     # the recorded state goes with the system
 
     def solve_static(self) -> None:
         """Static equilibrium under the current loads, written to the initial values.
@@ -966,7 +826,6 @@ class System:
         round-off floor near 1e-6 (measured: 10 wagons with every nonlinear element), so a
         second attempt accepts 1e-5 (a residual of ~10 N against MN of dead load)."""
         message = ""
-        self._flush_linear_springs()
         for tolerance in (1e-7, 1e-5):
             try:
                 with _captured_output() as printed:
@@ -985,7 +844,6 @@ class System:
 
         if interrupt.stop_now():
             raise KeyboardInterrupt
-        self._flush_linear_springs()
         settings = dynamic_settings(end_time, time_step, spectral_radius, output_step, discontinuous_iterations,
                                     discontinuous_tolerance)
         printed: list[str] = []
@@ -1042,7 +900,6 @@ class System:
         ComputeLinearizedSystem, what it prints kept in ``messages``): projected into the null
         space N of the algebraic constraints (bearings), or with ``project`` False the ODE2
         matrices as they are (N empty)."""
-        self._flush_linear_springs()
         with _captured_output() as printed:
             out = self.mbs.ComputeLinearizedSystem(projectIntoConstraintNullspace=project,
                                                    returnConstraintJacobian=True, returnConstraintNullspace=project)

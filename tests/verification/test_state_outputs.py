@@ -5,10 +5,7 @@ The rigid-body nodes' displacement, velocity, acceleration, angles, angular velo
 acceleration, the modal coordinates, and the force and torque of every fixed spring-damper
 (span links, suspension, bearings) are served from the recorded q, q_t, q_tt instead of Exudyn
 sensors; each gets an Exudyn sensor twin here, and the histories and the static values must
-agree. The linear spring-dampers (toolbox/linear_springs.py: the span's links and dampers) are
-no Exudyn item of their own: their twin is their law written
-out here from the recorded node coordinates, f = K w + D w_t with w = (u_b + theta_b x l_b -
-u_a - theta_a x l_a, theta_b - theta_a), same tolerance. Tolerance 1e-9 of each history's largest value: the formulas are Exudyn's own, so only
+agree. Tolerance 1e-9 of each history's largest value: the formulas are Exudyn's own, so only
 round-off differs (products in another order, positions of ~1e2 m differenced to ~1e-4 m:
 1e-16 x 1e6 = 1e-10 at worst; measured: nodes exact, forces <= 3e-12). The cases cover the
 freight wagon with rigid cargo (its host's angular acceleration), braking with every nonlinear
@@ -38,7 +35,7 @@ CASES = {
 
 def run_with_twins(raw: dict, monkeypatch):
     """Run a case with an Exudyn sensor next to every recorded one: (system, [(recorded, twin, label)])."""
-    twins, linear = [], []
+    twins = []
     node_sensor, object_sensor = system_layer.System.node_sensor, system_layer.System.object_sensor
 
     def add_twin(self, handle, exudyn_sensor, label):
@@ -52,10 +49,6 @@ def run_with_twins(raw: dict, monkeypatch):
             f"node {variable}")
 
     def object_twin(self, obj, variable):
-        if int(obj) < 0:      # a linear spring-damper: no Exudyn item to ask
-            handle = object_sensor(self, obj, variable)
-            linear.append((handle, int(obj), variable))
-            return handle
         return add_twin(self, object_sensor(self, obj, variable), system_layer.ei.SensorObject(
             objectNumber=int(obj), outputVariableType=system_layer._VAR[variable], storeInternal=True, writeToFile=False),
             f"spring-damper {variable}")
@@ -75,42 +68,14 @@ def run_with_twins(raw: dict, monkeypatch):
                 statics[handle] = (sim.system.sensor_value(handle), sim.system.sensor_value(twin))
     monkeypatch.setattr(sim, "each", each)
     sim.run(result)
-    return sim.system, twins, statics, linear
-
-
-def linear_law(system, obj: int) -> np.ndarray:
-    """(n, 6) force and torque of linear spring-damper ``obj`` from the recorded state, written
-    out independently of toolbox/linear_springs.py (module docstring)."""
-    rec = system._recorded
-    q, v, _a = rec.state()
-    k = -obj - 1
-    K, D = system._linear.stiffness[k], system._linear.damping[k]
-    w, w_t = np.zeros((q.shape[0], 6)), np.zeros((q.shape[0], 6))
-    for frame, sign in zip(rec.springs[obj], (-1.0, 1.0)):
-        body, local = rec.frames[frame]
-        node = rec.body_node[body]
-        if node is None:
-            continue
-        i = rec.index[node]
-        for state, out in ((q, w), (v, w_t)):
-            u, theta = state[:, i:i + 3], state[:, i + 3:i + 6]
-            out[:, :3] += sign * (u + np.cross(theta, np.asarray(local, dtype=float)))
-            out[:, 3:] += sign * theta
-    return w @ K.T + w_t @ D.T
+    return sim.system, twins, statics
 
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_recorded_outputs_equal_exudyn_sensors(name, monkeypatch):
-    system, twins, statics, linear = run_with_twins(CASES[name], monkeypatch)
-    kinds = {label for _, _, label in twins} | {f"linear {variable}" for _, _, variable in linear}
+    system, twins, statics = run_with_twins(CASES[name], monkeypatch)
+    kinds = {label for _, _, label in twins}
     assert {"node Displacement", "node Rotation", "spring-damper ForceLocal", "spring-damper TorqueLocal"} <= kinds, kinds
-    if name != "modal-span":     # the span's links and dampers (the modal span's are in its modal solution)
-        assert {"linear ForceLocal", "linear TorqueLocal"} <= kinds, kinds
-    for handle, obj, variable in linear:
-        recorded = system.history(handle)[1]
-        law = linear_law(system, obj)[:, :3] if variable == "ForceLocal" else linear_law(system, obj)[:, 3:]
-        scale = max(float(np.abs(law).max()), 1e-12)
-        assert np.abs(recorded - law).max() <= 1e-9 * scale, (obj, variable, np.abs(recorded - law).max(), scale)
     for handle, twin, label in twins:
         t, recorded = system.history(handle)
         t_exudyn, exudyn = system.history(twin)

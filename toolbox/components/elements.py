@@ -227,10 +227,7 @@ class FrictionElements(Component):
         out = np.zeros(len(self.sources))
         for variable, component, idx, objects in self._read_plan[which]:
             values = system.outputs(objects, variable)
-            if isinstance(values, np.ndarray):      # (n, 3) of linear spring-dampers, from the state
-                out[idx] = values[:, component] if component is not None else values[:, 0]
-            else:
-                out[idx] = [float(v[component] if component is not None else v) for v in values]
+            out[idx] = [float(v[component] if component is not None else v) for v in values]
         return out if signed else np.abs(out)
 
     def update(self, system, step) -> None:

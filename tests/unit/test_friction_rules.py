@@ -61,6 +61,8 @@ def test_compute_limits_calls_a_scalar_rule_per_element_and_an_array_rule_once()
     rule with it once for all its elements, each at its own source's normal force."""
     from types import SimpleNamespace
 
+    import numpy as np
+
     from bridgetrain.components.elements import FrictionElement, FrictionElements
 
     calls = []
@@ -79,7 +81,7 @@ def test_compute_limits_calls_a_scalar_rule_per_element_and_an_array_rule_once()
                        for k, sp in enumerate(specs)]
         fe.sources, fe._read_plan = [None, None], {}
         fe.groups = fe.rule_groups()
-        fe.read = lambda system, which, signed=False: [1000.0, 2000.0]
+        fe.read = lambda system, which, signed=False: np.array([1000.0, 2000.0])   # read returns an array
         limits = fe.compute_limits(None)
         assert len(calls) == 3
         assert limits == pytest.approx([100.0, 400.0, 300.0, 600.0, 300.0])

@@ -20,7 +20,11 @@ force, and deck accelerations from interval means when outputs are decimated. Th
 with friction elements (R1-nonlinear, braking-3-nonlinear, modal-freight-2) again with
 ``--add``, deliberately, when a sliding element's stop became an event decided by the force
 balance (toolbox/system.py System._friction_stops; R1-nonlinear: raw deck peak -26 %, the
-stick-slip spikes of Exudyn's switch; EN deck acceleration -2.1 %, bearing force +2.1 %).
+stick-slip spikes of Exudyn's switch; EN deck acceleration -2.1 %, bearing force +2.1 %). The
+two cases with sliding friction again with ``--add``, deliberately, when a friction limit that
+moved less than 1e-3 N from the written one was no longer written (issue 29,
+toolbox/components/friction_limits.py WRITE_TOLERANCE): every metric within 3.2e-9 (R1-nonlinear
+max deck acceleration +2.0e-9, braking-3-nonlinear EN deck acceleration at midspan +3.2e-9).
 """
 from __future__ import annotations
 

@@ -17,7 +17,8 @@ class StudyOption:
     """One option of a study: its key in ``options`` and flag ``--key`` (dashes for
     underscores), how the flag's text is read ("speeds": START:STOP:STEP in km/h -> m/s;
     "floats": comma-separated numbers in the unit; "float"/"int": one number / whole number;
-    "kmh": one speed in km/h -> m/s; "count": a whole number or ``auto`` (the study chooses it);
+    "kmh": one speed in km/h -> m/s; "speed": one speed, a number in m/s or with its unit
+    ("40 km/h") -> m/s; "count": a whole number or ``auto`` (the study chooses it);
     "names": comma-separated words; "flag": on/off, the flags ``--key`` and ``--no-key``), the unit
     and a help line."""
 
@@ -48,6 +49,16 @@ class StudyOption:
             if len(values) != 1:
                 raise ConfigError(self.flag, text, "one finite number")
             return values[0]
+        if self.kind == "speed":       # a number in m/s, or with its unit ("40 km/h")
+            from bridgetrain.units import parse_speed
+            word = str(text).strip()
+            try:
+                value = float(word) if _is_number(word) else parse_speed(word)
+            except ValueError:
+                raise ConfigError(self.flag, text, _allowed(self)) from None
+            if not math.isfinite(value):
+                raise ConfigError(self.flag, text, _allowed(self))
+            return value
         if self.kind == "kmh":
             values = finite_floats(text, self.flag)
             if len(values) != 1:
@@ -200,6 +211,7 @@ def python_options(study: Study, options: dict) -> dict:
 def _allowed(opt: StudyOption) -> str:
     return {"speeds": "speeds [m s-1] (numbers) or a grid 'START:STOP:STEP km/h' (or m/s)",
             "kmh": "a speed: a number [m s-1] or a string like '200 km/h'",
+            "speed": "a speed: a number [m s-1] or with its unit, e.g. '40 km/h'",
             "names": "a name, comma-separated names or a list of names",
             "floats": f"numbers [{opt.unit}] (a list, or comma-separated in a string)",
             "float": f"a number [{opt.unit}]", "int": "a whole number", "count": "a whole number or 'auto'",
@@ -224,6 +236,8 @@ def _python_value(opt: StudyOption, value):
             return opt.parse(text)
         if opt.kind == "kmh":
             return parse_speed(text) if not _is_number(text) else opt.parse(text)
+        if opt.kind == "speed":
+            return opt.parse(text)
         if opt.kind in ("float", "floats") and opt.unit and text.endswith(opt.unit):
             text = text[: -len(opt.unit)].strip()
         return opt.parse(text)
@@ -237,7 +251,7 @@ def _python_value(opt: StudyOption, value):
         if values.ndim != 1 or not values.size or not np.all(np.isfinite(values)):
             raise ValueError(value)
         return [float(v) for v in values]
-    if opt.kind in ("float", "kmh"):
+    if opt.kind in ("float", "kmh", "speed"):
         v = float(value)
         if not np.isfinite(v) or isinstance(value, bool):
             raise ValueError(value)

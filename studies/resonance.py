@@ -101,7 +101,7 @@ def plan(case, options: dict):
     else:
         if not 0 < v_min <= v_max:
             from bridgetrain.errors import ConfigError
-            raise ConfigError("--v-max", v_max, f"a speed >= v_min ({v_min} m/s) > 0")
+            raise ConfigError("--v-max", v_max, f"a speed >= v_min ({v_min:g} m/s = {v_min * 3.6:g} km/h) > 0")
         grid = np.round(speed_grid(v_min, v_max, STEP, decimals=2) * 3.6, 2)
         kmh = np.unique(np.concatenate([grid, np.round([v * 3.6 for _, v in predicted], 2)]))
         speeds = kmh[np.concatenate([[True], np.diff(kmh) > 0.005])] / 3.6
@@ -245,9 +245,10 @@ STUDY = register_study(Study(
     "resonance", "speed sweep over the resonance zone, linear vs nonlinear", plan, post,
     options=(StudyOption("speeds", "speeds", "speeds in km/h START:STOP:STEP (default 40..120 km/h every 5 "
                          "plus the resonance speeds n0 D / i)", "km/h"), VARIANTS_OPTION,
-             StudyOption("v_min", "float", "lower end of the default speed range (default 40 km/h)", "m s-1"),
-             StudyOption("v_max", "float", "upper end of the default speed range (default 120 km/h), included",
-                         "m s-1"),
+             StudyOption("v_min", "speed", "lower end of the default speed range: a number in m/s or with its "
+                         "unit, e.g. '40 km/h' (default 40 km/h)", "m s-1"),
+             StudyOption("v_max", "speed", "upper end of the default speed range, included: a number in m/s or "
+                         "with its unit, e.g. '120 km/h' (default 120 km/h)", "m s-1"),
              StudyOption("bounds", "floats", "EN 1991-2 6.4.6.3.2 mass bounds LOWER,UPPER (factors on the girder's "
                          "mass, e.g. 0.9,1.3): every variant at both, labels variant_lower / variant_upper "
                          "(default bridge.mass_bounds)", "-"),

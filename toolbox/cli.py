@@ -51,16 +51,21 @@ def _parser() -> argparse.ArgumentParser:
     flags: dict = {}
     for name in studies.names():   # every study's options generate the flags (registry)
         for option in studies.get(name).options:
-            flags.setdefault(option.flag, (option, []))[1].append(name)
-    for flag, (option, takers) in sorted(flags.items()):
+            flags.setdefault(option.flag, (option, [], []))[1].append(name)
+            flags[option.flag][2].append((name, option))
+    for flag, (option, takers, each) in sorted(flags.items()):
         unit = f" [{option.unit}]" if option.unit else ""
-        text = option.help.replace("%", "%%")    # argparse formats help with %
+        text = option.help
+        if len({o.help for _, o in each}) > 1:   # a flag the studies read differently: each study's own text
+            text = "; ".join(f"{study}: {o.help}" + (f" [{o.unit}]" if o.unit else "") for study, o in each)
+            unit, takers = "", []
+        text = text.replace("%", "%%")    # argparse formats help with %
         if option.kind == "flag":       # --key / --no-key
             sp.add_argument(flag, dest=f"opt_{option.name}", default=None, action=argparse.BooleanOptionalAction,
                             help=f"{text} ({', '.join(takers)})")
             continue
         sp.add_argument(flag, dest=f"opt_{option.name}", default=None, metavar=option.kind.upper(),
-                        help=f"{text}{unit} ({', '.join(takers)})")
+                        help=f"{text}{unit}" + (f" ({', '.join(takers)})" if takers else ""))
     sp.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores; 1 = in this process)")
     sp.add_argument("--scheduler", default=None, metavar="ADDRESS", help="dask.distributed scheduler (optional extra)")
     sp.add_argument("--histories", default=None, choices=("all", "governing"),

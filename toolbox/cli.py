@@ -389,6 +389,13 @@ def _cmd_info(args) -> int:
             print(f"{names[k]:<{w}} {s['status'][k].decode():<7} {s['speed'][k] * 3.6:>9.1f} "
                   f"{s['max_deflection'][k] * 1e3:>14.3f} {s['max_acceleration'][k]:>15.3f} "
                   f"{s['max_acceleration_en1990'][k]:>15.3f}")
+        from bridgetrain.crossing import COMPLETE
+
+        if "crossing" in s:     # a run that ended before the train had crossed: why ratios are NaN
+            for k, text in enumerate(s["crossing"][()]):
+                text = text.decode() if isinstance(text, bytes) else str(text)
+                if text and text != COMPLETE:
+                    print(f"{names[k]}: crossing {text}")
         _print_signoff(args, f, s)
     return 0
 

@@ -53,6 +53,28 @@ def execute(spec: tuple):
     toml_text, run_spec, show = spec[:3]
     inputs = spec[3] if len(spec) > 3 else None
     case = Case.from_toml_text(toml_text, inputs).with_changes(run_spec.changes)
+    try:
+        return _execute(case, run_spec, show, run)
+    finally:
+        release_freed_memory()      # before the Result is pickled back: a worker's peak is the run's
+
+
+def release_freed_memory() -> None:
+    """Give the heap memory freed since the last call back to the system (glibc malloc_trim;
+    nothing elsewhere). A run's outputs are made from many short-lived arrays below glibc's
+    mmap threshold, and its Exudyn system is freed at its end: without this the freed heap stayed
+    in the process (measured on R1 at 60 km/h: 545 MB resident after the run for a 222 MB Result,
+    300 MB with it), and the Result's pickle (its size again) came on top."""
+    import ctypes
+    import sys
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None).malloc_trim(0)
+        except (OSError, AttributeError):
+            pass
+
+
+def _execute(case: Case, run_spec: RunSpec, show, run):
     if show is False:
         return run(case, name=run_spec.name)
     if show is not True:
@@ -323,33 +345,58 @@ class _Batch:
             if exc is not None:  # a worker died or raised outside the simulation
                 res = _failed(base, s, exc)
             self.store.add(res)
-            self.results[res.name] = replace(res, datasets={}, inputs={})    # both are in the file
-            if res.status != "ok":
-                log.warning("run %s failed: %s", res.name, res.message)
+            done = self.results[res.name] = replace(res, datasets={}, inputs={})    # both are in the file
+            del res         # the histories are on disk: nothing of them is held
+            release_freed_memory()
+            if done.status != "ok":
+                log.warning("run %s failed: %s", done.name, done.message)
             if self.watcher:
-                self.watcher.done(res.name)
+                self.watcher.done(done.name)
             self.bar.update(1)
 
     def _pool(self, todo):
         """(spec, outcome) of the runs as they finish, with at most as many runs submitted as the
-        executor has workers (a process pool queues what it is given and runs it even after
-        Ctrl-C: submitted work cannot be taken back), so after Ctrl-C the runs in flight finish
-        and no new one starts."""
+        executor has workers (executor_slots; a process pool queues what it is given and runs it
+        even after Ctrl-C: submitted work cannot be taken back), so after Ctrl-C the runs in
+        flight finish and no new one starts. The workers a finished batch frees get their next
+        runs before the batch is handed on to be stored (issue 29: a worker waited idle while the
+        parent wrote the run it had just returned)."""
         from concurrent.futures import FIRST_COMPLETED, wait
 
         from bridgetrain import interrupt
 
-        slots = max(1, int(getattr(self.executor, "_max_workers", 0) or len(todo)))
+        slots = executor_slots(self.executor, len(todo))
         waiting, running = list(todo), {}
-        while waiting or running:
+
+        def fill():
             while waiting and len(running) < slots and not interrupt.stop_after_run():
                 s = waiting.pop(0)
                 running[self.executor.submit(execute, _work(self.base, s, self.show))] = s
-            if not running:
-                return
-            done, _ = wait(running, return_when=FIRST_COMPLETED)
-            for fut in done:
-                yield running.pop(fut), _outcome(fut.result)
+        fill()
+        while running:
+            finished = [(running.pop(fut), fut) for fut in wait(running, return_when=FIRST_COMPLETED)[0]]
+            fill()
+            while finished:
+                yield _take(finished)       # held here no longer: the caller frees it once stored
+
+
+def _take(finished: list) -> tuple:
+    """(spec, outcome) of the first of ``finished`` [(spec, future)], removed from it."""
+    s, fut = finished.pop(0)
+    return s, _outcome(fut.result)
+
+
+def executor_slots(executor: Executor, runs: int) -> int:
+    """How many runs to have submitted at once: a process pool's workers, a dask cluster's
+    worker threads (its Client's ``nthreads``; ``runs`` while it has none yet), else ``runs``."""
+    n = int(getattr(executor, "_max_workers", 0) or 0)
+    client = getattr(executor, "_client", None)
+    if not n and client is not None:
+        try:
+            n = sum(client.nthreads().values())
+        except Exception:  # noqa: BLE001 - a cluster that cannot say: every run at once
+            n = 0
+    return max(1, n or runs)
 
 
 def _work(base: Case, spec: RunSpec, show) -> tuple:

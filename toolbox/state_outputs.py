@@ -154,9 +154,11 @@ class RecordedSensors:
         self.frame_springs: dict[int, set] = {}
         self.sensors: list[tuple] = []         # ("node", node, variable) or ("spring", obj, variable)
         self.index: dict[int, int] = {}        # node -> first ODE2 index (after assembly)
-        self.rows: list = []
+        self.rows: tuple[list, list, list] = ([], [], [])    # q, q_t, q_tt rows (n_ode2,) while recording
         self.recording = False
         self._cache: dict = {}
+        self._uses: dict = {}                  # cache key -> reads still to come (history)
+        self._counted = False                  # _uses counted for this record
 
     # --- registration ---------------------------------------------------------------
     def node_sensor(self, node: int, variable: str) -> int | None:
@@ -192,11 +194,13 @@ class RecordedSensors:
     # --- recording ------------------------------------------------------------------
     def start(self) -> None:
         """Start recording (the dynamic solve): an empty record."""
-        self.rows, self.recording, self._cache = [], True, {}
+        self.rows, self.recording, self._cache = ([], [], []), True, {}
+        self._uses, self._counted = {}, False
 
     def record(self, q, v, a) -> None:
         """Append one output time's ODE2 coordinates q, velocities v and accelerations a."""
-        self.rows.append((np.array(q, dtype=float), np.array(v, dtype=float), np.array(a, dtype=float)))
+        for rows, values in zip(self.rows, (q, v, a)):
+            rows.append(np.array(values, dtype=float))
 
     def stop(self) -> None:
         """Stop recording (the record is kept)."""
@@ -207,14 +211,15 @@ class RecordedSensors:
         dropped: one copy of the record in memory)."""
         if "state" in self._cache:
             return self._cache["state"]
-        if self.rows:
-            stacked = (np.array([r[0] for r in self.rows]), np.array([r[1] for r in self.rows]),
-                       np.array([r[2] for r in self.rows]))
-        else:
-            stacked = (np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)))
+        stacked = []
+        for rows in self.rows:
+            stacked.append(np.array(rows) if rows else np.zeros((0, 0)))
+            if not self.recording:
+                rows.clear()    # each row list dropped once stacked: the record is never held twice
+        state = (stacked[0], stacked[1], stacked[2])
         if not self.recording:
-            self._cache["state"], self.rows = stacked, []
-        return stacked
+            self._cache["state"] = state
+        return state
 
     # --- values ---------------------------------------------------------------------
     def values(self, handle: int, q, v, a, matrices) -> np.ndarray:
@@ -243,23 +248,57 @@ class RecordedSensors:
         return spring_damper_force(frames[0], frames[1], k, c, offset)
 
     def pose(self, node: int, q, v):
-        """node_pose of a node: of the recorded histories once (cached), of other states anew."""
+        """node_pose of a node: of the recorded histories once (cached until the last spring-damper
+        on the node that records has been computed), of other states anew."""
         recorded = self._cache.get("state")
         if recorded is None or q is not recorded[0]:
             return node_pose(q, v, self.index[node], self.nodes[node][2])
         key = ("pose", node)
-        if key not in self._cache:
-            self._cache[key] = node_pose(q, v, self.index[node], self.nodes[node][2])
-        return self._cache[key]
+        if key in self._cache:
+            return self._cached(key)
+        pose = node_pose(q, v, self.index[node], self.nodes[node][2])
+        if self._uses.get(key, 0) > 1:
+            self._cache[key] = pose
+        self._uses[key] = self._uses.get(key, 0) - 1
+        return pose
+
+    def _cached(self, key):
+        """A cached value, dropped with its last use (issue 29: every node's pose and every
+        spring-damper's forces stayed in memory until the run ended, ~200 MB for R1)."""
+        self._uses[key] -= 1
+        return self._cache[key] if self._uses[key] > 0 else self._cache.pop(key)
+
+    def _count_uses(self) -> None:
+        """How often each cached value will be asked for: a spring-damper's forces by each of its
+        sensors, a node's pose by each recorded spring-damper with a frame on it."""
+        uses: dict = {}
+        for what, item, _ in self.sensors:
+            if what != "spring":
+                continue
+            if ("spring", item) not in uses:
+                for marker in self.springs[item]:
+                    node = self.body_node[self.frames[marker][0]]
+                    if node is not None:
+                        uses[("pose", node)] = uses.get(("pose", node), 0) + 1
+            uses[("spring", item)] = uses.get(("spring", item), 0) + 1
+        self._uses, self._counted = uses, True
 
     def history(self, handle: int, matrices) -> np.ndarray:
         """(n, k) recorded values of a sensor at every recorded output time (spring-dampers
-        computed once for both force and torque)."""
-        what, item, _ = self.sensors[-handle - 1]
+        computed once for both force and torque, each cached value kept until its last use;
+        a history asked for again is computed again, the same numbers)."""
+        what, item, variable = self.sensors[-handle - 1]
         q, v, a = self.state()
+        if not self._counted:
+            self._count_uses()
         if what == "spring":
             key = ("spring", item)
-            if key not in self._cache:
-                self._cache[key] = self.spring_forces(item, q, v, matrices)
-            return self._cache[key][:, SPRING_VARIABLES[self.sensors[-handle - 1][2]]].copy()
+            if key in self._cache:
+                forces = self._cached(key)
+            else:
+                forces = self.spring_forces(item, q, v, matrices)
+                if self._uses.get(key, 0) > 1:
+                    self._cache[key] = forces
+                self._uses[key] = self._uses.get(key, 0) - 1
+            return forces[:, SPRING_VARIABLES[variable]].copy()
         return self.values(handle, q, v, a, matrices)

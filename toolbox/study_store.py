@@ -81,7 +81,6 @@ class StudyStore:
         input files is refused)."""
         self.histories, self.governing_metric = check_histories(histories), governing_metric
         self._cache: dict = {}      # run name -> (summary row, histories kept), read once per file
-        self._held: dict = {}       # governing runs of this session whose histories are written at finish
         self._last_index = -np.inf  # time.monotonic() of the last index rewrite
         self.path = Path(path)
         self.planned = dict(planned or {})
@@ -219,20 +218,24 @@ class StudyStore:
         """Write one finished run atomically, then the index (at most once a second: the run
         files are what a resume reads; ``finish`` always writes it). A run whose results cannot
         be written (an output the file refuses) is recorded as failed, with the reason, and the
-        study goes on: no half-written run file stays. With ``histories`` "governing" every run
-        is written with its summary (configuration, attributes) at once, and the Results of the
-        runs governing so far are held (at most one per metric and label) until ``finish``
-        writes their histories; after a kill, ``missing_histories`` names the governing runs to
-        run again for them (a run reruns exactly from its stored configuration)."""
+        study goes on: no half-written run file stays. With ``histories`` "governing" a run that
+        governs so far is written with its histories, any other with its summary (configuration,
+        attributes) only, and the runs it displaced are rewritten to their summaries (each
+        rewrite atomic): nothing is held in memory, a study's memory does not grow with its runs
+        (issue 29: the held Results, 170 MB each for R1, took the parent of the default
+        resonance study to GBs), and a kill leaves every governing run on disk with its
+        histories (a run written full and displaced before the kill is stripped on resume)."""
         self.runs_dir.mkdir(exist_ok=True)
         path = self.runs_dir / f"{result.name}.h5"
-        if self.histories == "governing":
+        if self.histories == "all":
+            self._write_run(path, result, True)
+        else:
             rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
             governing = self.governing_runs(rows)
-            self._held = {n: r for n, r in self._held.items() if n in governing}
-            if result.name in governing and result.ok:
-                self._held[result.name] = result
-        self._write_run(path, result, self.histories == "all")
+            self._write_run(path, result, result.name in governing and result.ok)
+            for name, p in self._run_files():      # the runs this one displaced: their summaries only
+                if name not in governing and self._row(name, p)[1]:
+                    self._strip(name, p)
         if time.monotonic() - self._last_index >= INDEX_INTERVAL:
             self._write_file(copy=False)
 
@@ -253,24 +256,23 @@ class StudyStore:
         self._write_run(self.runs_dir / f"{result.name}.h5", result, True)
 
     def missing_histories(self) -> list[str]:
-        """Governing runs (of every finished run) stored without their histories and not held."""
+        """Governing runs (of every finished run) stored without their histories: none in a file
+        this version wrote (a governing run is written with them), but a study killed under an
+        earlier version (it held them in memory until the end) lost them; the runner runs them
+        again (a run reruns exactly from its stored configuration)."""
         if self.histories != "governing":
             return []
         files = dict(self._run_files())
         governing = self.governing_runs(self._finished_rows())
-        return [n for n in self.order if n in governing and n not in self._held and not self._row(n, files[n])[1]]
+        return [n for n in self.order if n in governing and not self._row(n, files[n])[1]]
 
     def _settle_histories(self) -> None:
-        """Governing mode: the held Results' histories written, the runs that no longer govern
-        (full files of an earlier session) rewritten to their summaries."""
+        """Governing mode: the runs that no longer govern (full files a kill left between a
+        run's write and the strip of those it displaced) rewritten to their summaries."""
         if self.histories != "governing":
             return
         files = dict(self._run_files())
         governing = self.governing_runs(self._finished_rows())
-        for name, result in self._held.items():
-            if name in files:
-                self._write_run(files[name], result, True)
-        self._held = {}
         for name, p in files.items():
             if name not in governing and self._row(name, p)[1]:
                 self._strip(name, p)

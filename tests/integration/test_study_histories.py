@@ -1,10 +1,11 @@
 """A study that keeps the time histories of its governing runs only (--histories governing):
-every run is on disk with its summary at once; the Results of the runs governing so far (for
-every metric the run with its largest value, per label the largest governing metric) are held
-and written with their histories at the end, and only they; after a kill the governing runs whose
-held histories were lost are named (to run again) and earlier full files that no longer govern
-are stripped; the finished file's summary is the same as with every history kept; a resumed
-study refuses another choice."""
+every run is on disk at once, the runs governing so far (for every metric the run with its
+largest value, per label the largest governing metric) with their histories, the others with
+their summary, and a run displaced is stripped to its summary at once: nothing is held in memory
+(issue 29); after a kill of an earlier version (which held the governing runs' histories until
+the end) the governing runs whose histories were lost are named (to run again) and full files
+that no longer govern are stripped; the finished file's summary is the same as with every
+history kept; a resumed study refuses another choice."""
 from __future__ import annotations
 
 import h5py
@@ -56,8 +57,8 @@ def test_the_governing_runs_and_only_they_keep_histories(tmp_path):
     # r3: label b's EN; r4: the acceleration, while r3 keeps label b's EN (0.2 > 0.1)
     for name, want in zip(names, expected_after):
         store.add(fake(name))
-        assert set(store._held) == want, name           # held in memory (at most one per metric and label)
-        assert kept_on_disk(store) == set()             # every run on disk at once, with its summary
+        assert kept_on_disk(store) == want, name        # on disk at once: the governing with their histories
+        assert not hasattr(store, "_held")              # and nothing held in memory
     store.finish()
     with h5py.File(tmp_path / "s.h5", "r") as f:
         assert {n for n in f["runs"] if "time" in f["runs"][n]} == {"r2", "r3", "r4"}
@@ -66,19 +67,35 @@ def test_the_governing_runs_and_only_they_keep_histories(tmp_path):
         assert f["runs/r1"].attrs["histories"] == SUMMARY_ONLY and f["runs/r1"].attrs["status"] == "ok"
 
 
-def test_after_a_kill_the_lost_governing_histories_are_named_and_stale_ones_stripped(tmp_path):
+def test_a_kill_leaves_the_governing_histories_on_disk(tmp_path):
     names = list(VALUES)
     first = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, names, LABELS, histories="governing")
-    first.add(fake("r0"))
-    first.add(fake("r1"))
-    first.finish()                      # stopped (Ctrl-C): the held r0, r1 are written with histories
-    assert kept_on_disk(first) == {"r0", "r1"}
-    first.add(fake("r2"))               # then killed: r2's held histories are lost
+    for name in ("r0", "r1", "r2"):
+        first.add(fake(name))           # then killed: no finish
+    assert kept_on_disk(first) == {"r2"}
+    second = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, names, LABELS, histories="governing")
+    assert second.finished() == {"r0", "r1", "r2"} and second.missing_histories() == []
+    second._write_run(second.runs_dir / "r0.h5", fake("r0"), True)   # a kill between a write and the strips
+    second.add(fake("r3"))
+    assert kept_on_disk(second) == {"r2", "r3"}       # the stale full file stripped with the next run
+    second.add(fake("r4"))
+    second.finish()
+    with h5py.File(tmp_path / "s.h5", "r") as f:
+        assert f.attrs["complete"] and {n for n in f["runs"] if "time" in f["runs"][n]} == {"r2", "r3", "r4"}
+
+
+def test_a_file_of_an_earlier_version_names_its_lost_histories_and_loses_stale_ones(tmp_path):
+    # an earlier version held the governing runs' Results until the end: a kill lost them
+    names = list(VALUES)
+    first = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, names, LABELS, histories="governing")
+    first.runs_dir.mkdir()
+    for name, full in (("r0", True), ("r1", True), ("r2", False)):    # r0, r1 written by a Ctrl-C, r2 lost
+        first._write_run(first.runs_dir / f"{name}.h5", fake(name), full)
     second = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, names, LABELS, histories="governing")
     assert second.finished() == {"r0", "r1", "r2"} and second.missing_histories() == ["r2"]
     second.add(fake("r3"))
     second.add(fake("r4"))
-    assert second.missing_histories() == ["r2"]       # r3, r4 held
+    assert second.missing_histories() == ["r2"]
     second.add_histories(fake("r2"))                  # the runner's rerun
     assert second.missing_histories() == []
     second.finish()
@@ -122,8 +139,10 @@ def test_the_runner_runs_the_lost_governing_runs_again(tmp_path, monkeypatch):
     specs = [RunSpec(n, LABELS[n], {}) for n in VALUES]
     path = tmp_path / "s.h5"
     killed = StudyStore(path, "t", {"histories": "governing"}, CASE.toml, list(VALUES), LABELS, histories="governing")
-    for name in ("r0", "r1", "r2"):      # a session killed after three runs: no finish
-        killed.add(fake(name))
+    killed.start()
+    killed.runs_dir.mkdir()
+    for name in ("r0", "r1", "r2"):      # an earlier version killed after three runs: r2's held histories lost
+        killed._write_run(killed.runs_dir / f"{name}.h5", fake(name), False)
     run_study("t", {"histories": "governing"}, CASE, specs, path, workers=1, progress=False, histories="governing")
     assert calls == ["r3", "r4", "r2"]   # the two left, then r2 again for its histories
     with h5py.File(path, "r") as f:

@@ -2,19 +2,20 @@
 cluster of 2 workers, measured in one run: wall times, the scaling ratio (goal >= 1.8) and
 whether the two study files are identical.
 
-The study: ``bridgetrain study irregularity`` on the built-in default case (R1 with every
-nonlinear element) with ``solver.end_time`` = ``--end-time`` (default 4 s of the crossing),
-``--speeds`` (default 70:80:10 km/h), ``--realisations`` per speed (default 3), variant
-"nonlinear": 6 runs, each of some 15 s on one core. First with ``workers=1`` (in this
-process), then through the runner's scheduler path (``scheduler`` = the address of a
-``dask.distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True)`` started
-here; its start is not timed, the workers' first import of bridgetrain is). ``--repeat`` runs
-both again, alternating, and reports each pair's ratio.
+The study: ``bridgetrain study irregularity`` on the built-in default case (R1) with
+``solver.end_time`` = ``--end-time`` (default 6 s of the crossing), ``--speeds`` (default
+70:80:10 km/h), ``--realisations`` per speed (default 3) and ``--variants`` (default linear: an
+ERRI-low run with every nonlinear element spends over a minute in its first 0.5 s): 6 runs of
+some 15 s each on one core. First with ``workers=1`` (in this process), then through the
+runner's scheduler path (``scheduler`` = the address of a ``dask.distributed.LocalCluster(
+n_workers=2, threads_per_worker=1, processes=True)`` started here; its start is not timed, the
+workers' first import of bridgetrain is). ``--repeat`` runs both again, alternating, and reports
+each pair's ratio.
 
-Identical: every dataset of the two files (/summary, /study, every run's histories, configuration
-and inputs) equal with numpy (exactly: array_equal), and every attribute equal except the
-timing ones (TIMING: the files' creation time, each run's wall time and finish time); the bench
-lists the attributes that differ.
+Identical: bridgetrain.hdf5io.file_differences — every dataset of the two files (/summary,
+/study, every run's histories, configuration and inputs) equal with numpy (array_equal), and
+every attribute equal except TIMING_ATTRIBUTES (the files' creation time, each run's wall time,
+solve time and finish time); the bench lists the attributes that differ.
 
 Run:  python bench/bench_throughput.py [--end-time S] [--speeds A:B:S] [--realisations N] [--repeat N]
 Needs the optional extra dask (pip install 'bridgetrain[dask]').
@@ -22,78 +23,77 @@ Needs the optional extra dask (pip install 'bridgetrain[dask]').
 from __future__ import annotations
 
 import argparse
+import os
 import tempfile
 import time
 from pathlib import Path
 
 import h5py
-import numpy as np
 
 import bridgetrain as bt
 from bridgetrain import studies
-
-TIMING = {"created", "wall_time", "finished_at"}     # attributes that say when and how long, not what
-REFERENCES = {"DIMENSION_LIST", "REFERENCE_LIST"}     # HDF5 object references of the dimension scales
+from bridgetrain.hdf5io import TIMING_ATTRIBUTES, file_differences
 
 
-def file_differences(a: Path, b: Path) -> tuple[list[str], set[str]]:
-    """(datasets or groups that differ, names of the attributes that differ) between two HDF5 files."""
-    datasets: list[str] = []
-    attributes: set[str] = set()
-    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
-        names_a, names_b = [], []
-        fa.visit(names_a.append)
-        fb.visit(names_b.append)
-        if set(names_a) != set(names_b):
-            datasets += sorted(set(names_a) ^ set(names_b))
-        for obj_a, obj_b in [(fa, fb)] + [(fa[n], fb[n]) for n in names_a if n in fb]:
-            for key in set(obj_a.attrs) | set(obj_b.attrs):
-                if key in REFERENCES:
-                    continue
-                va, vb = obj_a.attrs.get(key), obj_b.attrs.get(key)
-                if va is None or vb is None or not np.array_equal(np.asarray(va), np.asarray(vb)):
-                    attributes.add(key)
-            if isinstance(obj_a, h5py.Dataset):
-                if not isinstance(obj_b, h5py.Dataset) or obj_a.shape != obj_b.shape or obj_a.dtype != obj_b.dtype \
-                        or not np.array_equal(obj_a[()], obj_b[()]):
-                    datasets.append(obj_a.name)
-    return datasets, attributes
+def cpu_seconds() -> float:
+    """CPU time [s] (user + system) so far of this process and every process it started (the
+    cluster's workers and nannies)."""
+    import psutil
+    total = 0.0
+    me = psutil.Process()
+    for p in [me] + me.children(recursive=True):
+        try:
+            times = p.cpu_times()
+            total += times.user + times.system
+        except psutil.Error:
+            pass
+    return total
 
 
-def study(case, path: Path, options: dict, workers: int | None = None, scheduler: str | None = None) -> float:
-    t0 = time.perf_counter()
+def study(case, path: Path, options: dict, workers: int | None = None, scheduler: str | None = None):
+    """(wall time [s], CPU time [s] of this process and its children) of one study."""
+    c0, t0 = cpu_seconds(), time.perf_counter()
     results = studies.run("irregularity", case, path, options, workers=workers, scheduler=scheduler, progress=False)
     wall = time.perf_counter() - t0
     failed = [n for n, r in results.items() if not r.ok]
     if failed:
         raise SystemExit(f"runs failed: {failed}")
-    return wall
+    return wall, cpu_seconds() - c0
 
 
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--end-time", type=float, default=4.0)
+    p.add_argument("--end-time", type=float, default=6.0)
     p.add_argument("--speeds", default="70:80:10")
     p.add_argument("--realisations", type=int, default=3)
+    p.add_argument("--variants", default="linear")
     p.add_argument("--repeat", type=int, default=1)
     a = p.parse_args(argv)
     from dask.distributed import LocalCluster
 
-    case = bt.Case.from_dict({"solver": {"end_time": a.end_time}})
-    options = {"speeds": a.speeds, "realisations": a.realisations, "variants": ["nonlinear"]}
+    case = bt.Case.from_toml(None, {"solver.end_time": a.end_time})
+    options = {"speeds": a.speeds, "realisations": a.realisations, "variants": a.variants.split(",")}
     with tempfile.TemporaryDirectory() as tmp, \
             LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        print(f"irregularity study, {a.speeds} km/h, {a.realisations} realisations, nonlinear, end_time "
+        print(f"irregularity study, {a.speeds} km/h, {a.realisations} realisations, {a.variants}, end_time "
               f"{a.end_time} s; dask LocalCluster 2 workers x 1 thread at {cluster.scheduler_address}")
         for k in range(a.repeat):
             one, two = Path(tmp) / f"single{k}.h5", Path(tmp) / f"dask{k}.h5"
-            t1 = study(case, one, options, workers=1)
-            t2 = study(case, two, options, scheduler=cluster.scheduler_address)
-            with h5py.File(one, "r") as f:
-                runs = len(f["runs"])
+            load = os.getloadavg()[0]
+            t1, c1 = study(case, one, options, workers=1)
+            t2, c2 = study(case, two, options, scheduler=cluster.scheduler_address)
+            inside = []
+            for path in (one, two):
+                with h5py.File(path, "r") as f:
+                    runs = len(f["runs"])
+                    inside.append(sum(float(r.attrs["wall_time"]) for r in f["runs"].values()))
             datasets, attributes = file_differences(one, two)
-            same = not datasets and attributes <= TIMING
-            print(f"  {runs} runs: single process {t1:.1f} s, dask 2 workers {t2:.1f} s, scaling {t1 / t2:.2f}x; "
+            same = not datasets and attributes <= TIMING_ATTRIBUTES
+            print(f"  {runs} runs: single process {t1:.1f} s, dask 2 workers {t2:.1f} s, scaling {t1 / t2:.2f}x "
+                  f"(the runs' own wall times add up to {inside[0]:.1f} s and {inside[1]:.1f} s; CPU time of this "
+                  f"process and its workers {c1:.1f} s and {c2:.1f} s, {c1 / t1:.2f} and {c2 / t2:.2f} cores on average; "
+                  f"load average {load:.1f} before, {os.getloadavg()[0]:.1f} after: other work on the machine takes "
+                  "the rest); "
                   f"files identical: {'yes' if same else 'NO'} (attributes that differ: "
                   f"{', '.join(sorted(attributes)) or 'none'}; datasets that differ: {len(datasets)}"
                   + (f", e.g. {datasets[:5]}" if datasets else "") + ")")

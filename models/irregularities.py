@@ -110,10 +110,14 @@ def harmonics(name: str, component: str, wavelengths, rng: np.random.Generator, 
 
 
 def synthesise(x: np.ndarray, omega, amplitude, phase, chunk: int = 512) -> np.ndarray:
-    """sum_k a_k cos(Omega_k x + phi_k) at the points x [m] (in chunks of harmonics)."""
+    """sum_k a_k cos(Omega_k x + phi_k) at the points x [m] (in chunks of harmonics). The sum is
+    numpy's own (einsum), not BLAS: a matrix-vector product in OpenBLAS sums in an order that
+    depends on its thread count, so the same seed gave another track (at round-off, which a
+    friction run amplifies) on a machine with other cores, and in a dask worker (one BLAS thread)
+    than in the study's process (issue 29)."""
     out = np.zeros(np.asarray(x).size)
     for k in range(0, omega.size, chunk):
-        out += np.cos(np.outer(x, omega[k:k + chunk]) + phase[k:k + chunk]) @ amplitude[k:k + chunk]
+        out += np.einsum("ij,j->i", np.cos(np.outer(x, omega[k:k + chunk]) + phase[k:k + chunk]), amplitude[k:k + chunk])
     return out
 
 

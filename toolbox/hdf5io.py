@@ -387,6 +387,39 @@ def check_run_target(path, name: str = "-o", source=None) -> None:
                           "is left as it is; write the run to a new file, or remove this one first)")
 
 
+TIMING_ATTRIBUTES = {"created", "wall_time", "finished_at", "solver_solve_time"}   # when and how long, not what
+_REFERENCES = {"DIMENSION_LIST", "REFERENCE_LIST"}     # HDF5 object references of the dimension scales
+
+
+def file_differences(a, b) -> tuple[list[str], set[str]]:
+    """(paths of the objects whose data, shape, type or presence differ, names of the attributes
+    that differ anywhere) between HDF5 files ``a`` and ``b``: every dataset compared exactly
+    (numpy array_equal, NaN equal to NaN), every attribute of every object but the dimension
+    scales' object references. Two runs of the same study are the same study file when the
+    attributes that differ are TIMING_ATTRIBUTES at most."""
+    def same(x, y) -> bool:
+        x, y = np.asarray(x), np.asarray(y)
+        if x.shape != y.shape or x.dtype.kind != y.dtype.kind:
+            return False
+        return bool(np.array_equal(x, y, equal_nan=x.dtype.kind in "fc"))
+
+    datasets: list[str] = []
+    attributes: set[str] = set()
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        names_a: list[str] = []
+        names_b: list[str] = []
+        fa.visit(names_a.append)
+        fb.visit(names_b.append)
+        datasets += sorted(set(names_a) ^ set(names_b))
+        for obj_a, obj_b in [(fa, fb)] + [(fa[n], fb[n]) for n in names_a if n in fb]:
+            for key in (set(obj_a.attrs) | set(obj_b.attrs)) - _REFERENCES:
+                if key not in obj_a.attrs or key not in obj_b.attrs or not same(obj_a.attrs[key], obj_b.attrs[key]):
+                    attributes.add(key)
+            if isinstance(obj_a, h5py.Dataset) and (not isinstance(obj_b, h5py.Dataset) or not same(obj_a[()], obj_b[()])):
+                datasets.append(obj_a.name)
+    return datasets, attributes
+
+
 def open_results(path) -> h5py.File:
     """Open a bridgetrain results file read-only; ConfigError if it is missing or not one."""
     p = Path(path)

@@ -136,3 +136,27 @@ def test_study_on_a_dask_cluster(tmp_path):
     assert sorted(results) == ["linear_v060.0kmh", "linear_v080.0kmh"] and all(r.ok for r in results.values())
     names, complete = _names(out)
     assert complete and names == ["linear_v060.0kmh", "linear_v080.0kmh"]
+
+
+def test_a_study_on_a_dask_cluster_is_the_same_file_as_in_one_process(tmp_path):
+    """Issue 29: the irregularity study (its default --histories governing) through a dask
+    LocalCluster of 2 workers writes the file the single process writes: every dataset (summary,
+    study statistics, the governing runs' histories) equal, the attributes but the timing ones
+    too. It was not: the track's synthesis summed in OpenBLAS, whose order depends on its thread
+    count (one in a dask worker), and the friction runs amplified the round-off."""
+    distributed = pytest.importorskip("dask.distributed")
+    import bridgetrain as bt
+    from bridgetrain import studies
+    from bridgetrain.hdf5io import TIMING_ATTRIBUTES, file_differences
+
+    case = bt.Case.from_dict({"train": {"kind": "sprung-mass", "wheel_mass": 600.0},
+                              "solver": {"end_time": 0.2, "time_step": 0.0004}})
+    options = {"speeds": [60 / 3.6, 80 / 3.6], "realisations": 2, "variants": ["linear"], "spectrum": "FRA-4"}
+    one, two = tmp_path / "one.h5", tmp_path / "dask.h5"
+    studies.run("irregularity", case, one, options, workers=1, progress=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        studies.run("irregularity", case, two, options, scheduler=cluster.scheduler_address, progress=False)
+    datasets, attributes = file_differences(one, two)
+    assert datasets == [] and attributes <= TIMING_ATTRIBUTES, (datasets[:5], attributes)
+    with h5py.File(two, "r") as f:
+        assert f["summary/run"].shape == (4,) and any("time" in run for run in f["runs"].values())

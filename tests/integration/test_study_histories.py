@@ -147,3 +147,33 @@ def test_the_runner_runs_the_lost_governing_runs_again(tmp_path, monkeypatch):
     assert calls == ["r3", "r4", "r2"]   # the two left, then r2 again for its histories
     with h5py.File(path, "r") as f:
         assert f.attrs["complete"] and {n for n in f["runs"] if "time" in f["runs"][n]} == {"r2", "r3", "r4"}
+
+
+@pytest.mark.parametrize("histories", ["all", "governing"])
+def test_the_parent_holds_the_histories_of_the_run_it_stores_only(tmp_path, monkeypatch, histories):
+    """Issue 29: the study's memory does not grow with its runs (the governing runs' Results,
+    170 MB each for R1, were held until the study ended): when a run is stored, no earlier
+    run's Result is alive, and none is when the study ends."""
+    import gc
+    import weakref
+    made: list = []
+
+    def execute(spec):
+        r = fake(spec[1].name)
+        made.append(weakref.ref(r))
+        return r
+    add = StudyStore.add
+
+    def add_checked(self, result):
+        gc.collect()
+        assert [ref() for ref in made if ref() is not None] == [result]
+        add(self, result)
+    monkeypatch.setattr(runner, "execute", execute)
+    monkeypatch.setattr(StudyStore, "add", add_checked)
+    specs = [RunSpec(n, LABELS[n], {}) for n in VALUES]     # the fakes' configuration is the planned one
+    run_study("t", {}, CASE, specs, tmp_path / "s.h5", workers=1, progress=False, histories=histories)
+    gc.collect()
+    assert len(made) == len(VALUES) and all(ref() is None for ref in made)
+    with h5py.File(tmp_path / "s.h5", "r") as f:
+        kept = {n for n in f["runs"] if "time" in f["runs"][n]}
+    assert kept == (set(VALUES) if histories == "all" else {"r2", "r3", "r4"})

@@ -97,7 +97,7 @@ class Study:
     figures: tuple = ("daf_vs_speed", "section_daf_vs_speed", "acceleration_vs_speed", "wheel_unloading_vs_speed")
     reference_force: tuple | None = None   # (dataset under /study/ [N], legend label)
     base: tuple = ()    # ("section.key", value) pairs every run of the study has, set before the CLI checks the case
-    histories: str = "all"   # default of what the file keeps of the runs' time histories: "all" | "governing"
+    histories: str = "all"   # default of what the file keeps of the runs' time histories: "all" | "governing" | "governing-full"
     refine: Callable | None = None      # (case, parameters, summary) -> [RunSpec], called in rounds
 
     def option(self, name: str) -> StudyOption | None:
@@ -257,9 +257,11 @@ def run(name: str, case, path, options: dict | None = None, workers=None, schedu
         histories: str | None = None, flags: bool = False):
     """Plan, run (resuming), refine (a speed study: its peaks, option ``refine``) and
     post-process study ``name`` of ``case`` into ``path``.
-    ``histories``: "all" keeps every run's time histories, "governing" those of the governing
-    runs only (for every metric the run with its largest value, per label the run with the
-    largest governing metric; the others keep summary, configuration and attributes); default:
+    ``histories``: "all" keeps every run's time histories, "governing" the chosen ones of the
+    governing runs only (for every metric the run with its largest value, per label the run with
+    the largest governing metric; which histories: bridgetrain.history_selection),
+    "governing-full" every one of the governing runs; the others keep summary, configuration
+    and attributes; default:
     the study's (``Study.histories``). ``flags``: the options came from the command line (its
     errors name the flags, ``--line-speed``); from Python they name ``options['line_speed']``."""
     from bridgetrain.errors import ConfigError

@@ -63,9 +63,11 @@ def _parser() -> argparse.ArgumentParser:
                         help=f"{text}{unit} ({', '.join(takers)})")
     sp.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores; 1 = in this process)")
     sp.add_argument("--scheduler", default=None, metavar="ADDRESS", help="dask.distributed scheduler (optional extra)")
-    sp.add_argument("--histories", default=None, choices=("all", "governing"),
-                    help="time histories kept: of every run, or of the governing runs only (for every metric the "
-                         "run with its largest value); default all, governing for hslm and irregularity")
+    sp.add_argument("--histories", default=None, choices=("all", "governing", "governing-full"),
+                    help="time histories kept: all (every history of every run), governing (of the governing runs "
+                         "only - for every metric the run with its largest value, per label the largest governing "
+                         "metric - the chosen ones: docs/studies.md 'Time histories'), governing-full (every history "
+                         "of the governing runs); default all, governing for hslm and irregularity")
     sp = sub.add_parser("report", help="design-report PDF (and PNGs) of a results or study file")
     sp.add_argument("file", help="results or study file (.h5)")
     sp.add_argument("-o", "--output", default=None, help="report PDF (default: FILE with .pdf)")

@@ -135,12 +135,14 @@ class ResultsWriter:
         self.rows: list[dict] = []
         self.order = order
 
-    def add(self, result, histories: bool = True) -> None:
+    def add(self, result, histories: bool = True, run_attrs: dict | None = None) -> None:
         """Write one run (a Result) and flush it to disk; without ``histories`` its summary,
-        configuration and attributes only (attr ``histories`` says so)."""
+        configuration and attributes only (attr ``histories`` says so). ``run_attrs``: more
+        attributes of the run group (a study's chosen histories: history_selection)."""
         g = self.file["runs"].create_group(result.name)
         if not histories:
             g.attrs["histories"] = SUMMARY_ONLY
+        g.attrs.update(run_attrs or {})
         g.attrs.update(status=result.status, message=result.message, wall_time=result.wall_time,
                        time_reached=result.time_reached, speed=result.speed,
                        finished_at=_dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"))
@@ -314,15 +316,15 @@ def reattach_dimensions(run_group) -> None:
 
 
 def write_results(path, results, config_text: str, study: dict | None = None, histories: bool = True,
-                  inputs: dict | None = None) -> Path:
+                  inputs: dict | None = None, run_attrs: dict | None = None) -> Path:
     """Write a complete results file with the given runs (``histories`` False: summaries only).
     ``inputs``: the input files of ``config_text`` (default: the first run's, when its
-    configuration is ``config_text``)."""
+    configuration is ``config_text``); ``run_attrs``: more attributes of every run group."""
     if inputs is None and results and results[0].config_toml == config_text:
         inputs = getattr(results[0], "inputs", None)
     with ResultsWriter(path, config_text, study, inputs=inputs) as w:
         for r in results:
-            w.add(r, histories)
+            w.add(r, histories, run_attrs)
     return Path(path)
 
 

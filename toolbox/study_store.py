@@ -39,6 +39,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from bridgetrain import history_selection as selection
 from bridgetrain.errors import ConfigError
 from bridgetrain.hdf5io import (
     FORMAT,
@@ -54,7 +55,7 @@ from bridgetrain.hdf5io import (
 from bridgetrain.inputs import GROUP as INPUTS, write as write_inputs
 
 _STR = h5py.string_dtype()
-HISTORIES = ("all", "governing")    # what a study keeps of its runs' time histories
+HISTORIES = ("all", "governing", "governing-full")    # what a study keeps of its runs' time histories
 INDEX_INTERVAL = 1.0                # s, the least time between two rewrites of the index during a study
 log = logging.getLogger("bridgetrain")
 
@@ -74,8 +75,9 @@ class StudyStore:
                  inputs: dict | None = None):
         """``planned``: {run name: its resolved configuration (TOML)}; a run file left in the run
         folder is reused only when its stored configuration is the planned one. ``histories``:
-        "all" keeps every run's time histories; "governing" those of the governing runs only
-        (``governing_runs``), the others keep their summary, configuration and attributes.
+        "all" keeps every run's time histories; "governing" the chosen ones of the governing runs
+        only (``governing_runs``; which: bridgetrain.history_selection), "governing-full" every
+        one of the governing runs; the others keep their summary, configuration and attributes.
         ``inputs`` {parameter: (path, bytes)}: the base configuration's input files (Case.inputs),
         stored under /inputs and part of the fingerprint (a file resumed with other data in its
         input files is refused)."""
@@ -226,7 +228,7 @@ class StudyStore:
         run again for them (a run reruns exactly from its stored configuration)."""
         self.runs_dir.mkdir(exist_ok=True)
         path = self.runs_dir / f"{result.name}.h5"
-        if self.histories == "governing":
+        if self.histories != "all":
             rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
             governing = self.governing_runs(rows)
             self._held = {n: r for n, r in self._held.items() if n in governing}
@@ -236,12 +238,28 @@ class StudyStore:
         if time.monotonic() - self._last_index >= INDEX_INTERVAL:
             self._write_file(copy=False)
 
+    def _level(self, name: str, rows: dict) -> str:
+        """What run ``name`` keeps of its histories among the finished ``rows`` {name: summary
+        row} (history_selection.tier: full, report, governing or none)."""
+        rank = {n: k for k, n in enumerate(self.order)}
+        ordered = dict(sorted(rows.items(), key=lambda item: rank.get(item[0], len(rank))))
+        return selection.tier(name, self.governing_runs(ordered), selection.report_run(ordered, self.governing_metric),
+                              self.histories)
+
     def _write_run(self, path: Path, result, histories: bool) -> None:
+        """Write run file ``path`` of ``result``: with ``histories`` (and a governing study) the
+        ones its level keeps (history_selection), else its summary only."""
         from dataclasses import replace
         study = {"study": self.study, "label": self.labels.get(result.name, "")}
+        run_attrs: dict = {}
+        if histories and self.histories != "all" and result.ok:
+            rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
+            level = self._level(result.name, rows)
+            histories = level != selection.NONE
+            result, run_attrs = selection.select(result, level) if histories else (result, {})
         self._cache.pop(result.name, None)
         try:
-            write_results(path, [result], result.config_toml, study, histories=histories)
+            write_results(path, [result], result.config_toml, study, histories=histories, run_attrs=run_attrs)
         except (KeyError, ValueError, TypeError) as exc:
             path.unlink(missing_ok=True)
             failed = replace(result, status="failed", message=f"results not written: {exc}", datasets={}, summary={})
@@ -254,7 +272,7 @@ class StudyStore:
 
     def missing_histories(self) -> list[str]:
         """Governing runs (of every finished run) stored without their histories and not held."""
-        if self.histories != "governing":
+        if self.histories == "all":
             return []
         files = dict(self._run_files())
         governing = self.governing_runs(self._finished_rows())
@@ -263,7 +281,7 @@ class StudyStore:
     def _settle_histories(self) -> None:
         """Governing mode: the held Results' histories written, the runs that no longer govern
         (full files of an earlier session) rewritten to their summaries."""
-        if self.histories != "governing":
+        if self.histories == "all":
             return
         files = dict(self._run_files())
         governing = self.governing_runs(self._finished_rows())
@@ -274,6 +292,36 @@ class StudyStore:
         for name, p in files.items():
             if name not in governing and self._row(name, p)[1]:
                 self._strip(name, p)
+        self._select_histories()
+
+    def _select_histories(self) -> None:
+        """Governing mode: a run stored with more histories than its level keeps now (the
+        report's run displaced by a later one, a full file of an earlier version) rewritten to
+        that level (history_selection.copy_selected; atomically: .partial, then rename)."""
+        files = dict(self._run_files())
+        rows = self._finished_rows()
+        for name, path in files.items():
+            want = self._level(name, rows)
+            if want == selection.NONE:
+                continue            # the strip's
+            with h5py.File(path, "r") as src:
+                have = selection.stored_level(src["runs"][name])
+            if selection.RANK[have] <= selection.RANK[want]:
+                continue
+            partial = path.with_name(path.name + ".partial")
+            with h5py.File(path, "r") as src, h5py.File(partial, "w") as dst:
+                dst.attrs.update(src.attrs)
+                for key in ("config", "summary", "inputs"):
+                    if key in src:
+                        src.copy(src[key], dst)
+                run = dst.create_group("runs").create_group(name)
+                run.attrs.update(src["runs"][name].attrs)
+                for key in ("config", "inputs"):
+                    if key in src["runs"][name]:
+                        src.copy(src["runs"][name][key], run)
+                selection.copy_selected(src["runs"][name], run, want)
+                reattach_dimensions(run)
+            os.replace(partial, path)
 
     def finish(self, post=None, complete: bool = True) -> Path:
         """All runs done (or the study stopped): one self-contained file if every run is there

@@ -61,8 +61,9 @@ def test_small_hslm_study_envelope_and_report(tmp_path):
 
 def test_hslm_study_keeps_the_governing_histories_only_and_the_same_results(tmp_path):
     """--histories governing (the HSLM study's default) against all: the same summary and
-    /study/ results; the governing run of every /study/hslm/governing metric keeps its time
-    histories (identical to the 'all' file's), the other runs their summary only."""
+    /study/ results; the governing run of every /study/hslm/governing metric keeps its chosen time
+    histories (the 'all' file's, kinematic ones as float32: history_selection), the other runs
+    their summary only."""
     args = ["study", "hslm", "--set", 'bridge.preset="benchmark-hslm-15"', "--set", 'bridge.model="modal"', "--set", "nonlinear.friction=false",
             "--trains", "A1,A4", "--speeds", "200:300:50", "--workers", "1", "-q"]
     assert main([*args, "-o", str(tmp_path / "gov.h5")]) == 0
@@ -77,7 +78,7 @@ def test_hslm_study_keeps_the_governing_histories_only_and_the_same_results(tmp_
             np.testing.assert_array_equal(gov[()], a["study/hslm/governing"][metric][()])
             run = f"{gov.attrs['train']}_v{float(gov.attrs['speed']) * 3.6:05.1f}kmh"
             assert run in kept, metric
-            np.testing.assert_array_equal(g["runs"][run]["bridge/midspan/displacement"][()],
-                                          a["runs"][run]["bridge/midspan/displacement"][()])
+            np.testing.assert_array_equal(g["runs"][run]["bridge/midspan/displacement"][()],     # stored as float32
+                                          a["runs"][run]["bridge/midspan/displacement"][()].astype(np.float32))
         for name in set(g["runs"]) - kept:
             assert g["runs"][name].attrs["histories"].startswith("summary only") and "config" in g["runs"][name]

@@ -140,4 +140,4 @@ STUDY = register_study(Study(
              REFINE_OPTION),
     figures=("hslm_envelope_vs_speed", "hslm_daf_envelope_vs_speed"),
     base=(("train.kind", "hslm"), ("train.name", "A1")),
-    histories="governing"))     # 570 crossings and their refinement: the governing ones keep their time histories (--histories all: every one)
+    histories="governing"))     # 570 crossings and their refinement: the governing ones keep their chosen time histories (history_selection; --histories all: every one)

@@ -158,13 +158,26 @@ def train_speed(run, ax=None):
 
 
 # --- envelopes along the span ------------------------------------------------------
+DEFLECTION_ENVELOPE = "bridge/segments/deflection_envelope"
+
+
+def deflection_extremes(run) -> np.ndarray:
+    """(segment, 2) smallest and largest vertical displacement z [m] of every segment reference
+    point over the run: bridge/segments/deflection_envelope, or from bridge/segments/displacement
+    in a file without it (written before it was stored)."""
+    if DEFLECTION_ENVELOPE in run:
+        return run[DEFLECTION_ENVELOPE][()]
+    w = run["bridge/segments/displacement"][:, :, 2]
+    return np.stack([w.min(axis=0), w.max(axis=0)], axis=1)
+
+
 @_styled
 def deflection_envelope(run, ax=None):
     """Largest downward and upward deflection [mm] at each segment reference point x [m]."""
     x = run["bridge/segments/x"][()]
-    w = run["bridge/segments/displacement"][:, :, 2] * 1e3
-    ax.plot(x, w.min(axis=0), marker="o", markersize=3, label="min (down)")
-    ax.plot(x, w.max(axis=0), marker="s", markersize=3, label="max (up)")
+    w = deflection_extremes(run) * 1e3
+    ax.plot(x, w[:, 0], marker="o", markersize=3, label="min (down)")
+    ax.plot(x, w[:, 1], marker="s", markersize=3, label="max (up)")
     ax.set(xlabel="position along the span x [m]", ylabel="vertical deflection w [mm]", title="Deflection envelope")
     ax.legend()
 
@@ -262,9 +275,10 @@ def section_envelope(run, quantity: str = "moment", factors=(), ax=None):
 
 
 # --- envelopes over the runs of a study ----------------------------------------------
-def runs_with(study, path: str) -> list:
-    """[(run name, label, run group)] of the file's ok runs that hold dataset ``path`` (a study
-    run stored without its time histories, ``--histories governing``, holds none), in run order."""
+def runs_with(study, path: str, *alternatives: str) -> list:
+    """[(run name, label, run group)] of the file's ok runs that hold dataset ``path`` or one of
+    the ``alternatives`` (a study run stored without its time histories, ``--histories
+    governing``, holds none), in run order."""
     out = []
     s = study["summary"]
     labels = [v.decode() if isinstance(v, bytes) else str(v) for v in s["label"][()]] if "label" in s else None
@@ -275,7 +289,7 @@ def runs_with(study, path: str) -> list:
         if status.get(name) != "ok" or name not in study["runs"]:
             continue
         g = study["runs"][name]
-        if path in g:
+        if any(p in g for p in (path, *alternatives)):
             out.append((name, labels[k] if labels else "", g))
     return out
 
@@ -312,10 +326,10 @@ def _envelope_over_runs(ax, runs, per_run, combine, scale: float, by_label: bool
 @_styled
 def deflection_envelope_runs(study, ax=None):
     """Largest downward deflection [mm] along the span of every run of a study that kept its
-    time histories (thin), and its envelope over those runs per label (bold, the most downward)."""
-    runs = runs_with(study, "bridge/segments/displacement")
-    _envelope_over_runs(ax, runs, lambda g: (g["bridge/segments/x"][()],
-                                             g["bridge/segments/displacement"][:, :, 2].min(axis=0)), np.fmin, 1e3,
+    deflection envelope or its segment displacements (thin), and its envelope over those runs
+    per label (bold, the most downward)."""
+    runs = runs_with(study, DEFLECTION_ENVELOPE, "bridge/segments/displacement")
+    _envelope_over_runs(ax, runs, lambda g: (g["bridge/segments/x"][()], deflection_extremes(g)[:, 0]), np.fmin, 1e3,
                         _variants(study))
     ax.set(xlabel="position along the span x [m]", ylabel="vertical deflection w, min over time [mm]",
            title="Deflection envelope over the runs")

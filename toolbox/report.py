@@ -668,25 +668,25 @@ STUDY_FIGURES = {
 DEFAULT_FIGURES = ("daf_vs_speed", "section_daf_vs_speed", "acceleration_vs_speed", "wheel_unloading_vs_speed")
 
 # envelopes along the span over every run of a study that kept its time histories
-# (name, dataset every run needs, draw(file, ax, deck), caption, kind, scale(FigureInput), factor, unit)
+# (name, datasets of which every run needs one, draw(file, ax, deck), caption, kind, scale(FigureInput), factor, unit)
 RUN_ENVELOPES = (
-    ("deflection_envelope_all_runs", "bridge/segments/displacement",
+    ("deflection_envelope_all_runs", (fg.DEFLECTION_ENVELOPE, "bridge/segments/displacement"),
      lambda f, ax, _deck: fg.deflection_envelope_runs(f, ax=ax),
      "Deflection envelope along the span over the runs: per run the largest downward deflection at every segment "
      "reference point (thin grey) and the envelope over the runs (bold; per variant where the study has variants)",
-     lambda g: g["bridge/segments/displacement"][:, :, 2].min(axis=0), "displacement", lambda c: c.length, 1e3, "mm"),
-    ("acceleration_envelope_all_runs", "bridge/deck/acceleration_envelope",
+     lambda g: fg.deflection_extremes(g)[:, 0], "displacement", lambda c: c.length, 1e3, "mm"),
+    ("acceleration_envelope_all_runs", ("bridge/deck/acceleration_envelope",),
      lambda f, ax, deck: fg.acceleration_envelope_runs(f, ax=ax, deck=deck),
      "Peak vertical deck acceleration in the EN 1990 A2 frequency range along the deck over the runs: per run "
      "(thin grey) and the envelope over the runs (bold; per variant where the study has variants), with the EN "
      "1990 limit",
      lambda g: g["bridge/deck/acceleration_envelope"][()], "acceleration", lambda _c: 9.81, 1.0, "m/s²"),
-    ("design_envelope_moment_all_runs", "bridge/links/design_moment",
+    ("design_envelope_moment_all_runs", ("bridge/links/design_moment",),
      lambda f, ax, _deck: fg.design_envelope_runs(f, ax=ax, quantity="moment"),
      "EN 1991-2 6.4.6.5(3) design moment (1 + φ'dyn + φ''/2) × train along the span over the runs: per run (thin "
      "grey), the envelope over the runs (bold; per variant where the study has variants) and Φ·α·LM71",
      lambda g: g["bridge/links/design_moment"][()], "moment", lambda c: c.weight * c.length, 1e-3, "kN m"),
-    ("design_envelope_shear_all_runs", "bridge/links/design_shear",
+    ("design_envelope_shear_all_runs", ("bridge/links/design_shear",),
      lambda f, ax, _deck: fg.design_envelope_runs(f, ax=ax, quantity="shear"),
      "EN 1991-2 6.4.6.5(3) design shear along the span over the runs: per run (thin grey), the envelope over the "
      "runs (bold; per variant where the study has variants) and Φ·α·LM71",
@@ -751,8 +751,8 @@ def _entries(f, case, deck: str, path="file") -> list:
         if needs(given):
             out.append(Entry(name, lambda ax, draw=draw: draw(given, ax), caption, subject, "study",
                              empty=(lambda empty=empty: empty(given)) if empty else None))
-    for name, path_, draw_runs, caption, values, kind, scale, factor, unit in RUN_ENVELOPES:
-        runs = fg.runs_with(f, path_)
+    for name, paths, draw_runs, caption, values, kind, scale, factor, unit in RUN_ENVELOPES:
+        runs = fg.runs_with(f, *paths)
         if len(runs) < 2:
             continue
         total = int(sum(1 for k in range(s["run"].shape[0]) if _text(s["status"][k]) == "ok"))
@@ -796,7 +796,7 @@ def _entries(f, case, deck: str, path="file") -> list:
         add("deflection_envelope", lambda ax: fg.deflection_envelope(run, ax=ax),
             "Deflection envelope along the span: the largest downward and upward deflection at every segment "
             "reference point",
-            lambda: _note("deflection envelope", run["bridge/segments/displacement"][:, :, 2], L, "displacement", "mm",
+            lambda: _note("deflection envelope", fg.deflection_extremes(run), L, "displacement", "mm",
                           1e3, about="magnitude"))
         add("moment_envelope", lambda ax: fg.section_envelope(run, "moment", factors=_factors(case, run), ax=ax),
             "Envelope of the train-induced sagging moment M_y along the span against the static envelope of the same "

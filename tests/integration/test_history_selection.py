@@ -79,6 +79,9 @@ def test_governing_runs_keep_the_chosen_histories(files):
                     np.testing.assert_array_equal(mine[key][()], full[key][()].astype(np.float32))
                 else:
                     np.testing.assert_array_equal(mine[key][()], full[key][()])
+            extremes = full["bridge/segments/displacement"][:, :, 2]      # the envelope: min and max over time
+            np.testing.assert_array_equal(mine["bridge/segments/deflection_envelope"][()],
+                                          np.stack([extremes.min(axis=0), extremes.max(axis=0)], axis=1))
         assert singles >= 3
         assert {"bridge/links/moment", "bridge/segments/displacement", "bridge/supports/force"} <= set(
             _datasets(g["runs"][report]))
@@ -133,9 +136,8 @@ def _page_texts(path, pdf) -> dict:
 def test_the_report_prints_the_same_numbers(files, tmp_path):
     """The report of the default file prints on every page what the report of the file with
     every history prints (the checks and sign-off tables, the bearing reactions, captions, notes,
-    legends and tick labels): the float32 histories change no printed digit. The one figure it
-    leaves out is the deflection envelope over the runs (the segments' displacements are kept of
-    the report's run only)."""
+    legends and tick labels): the float32 histories change no printed digit, and it has the same
+    figures (the deflection envelope over the runs from bridge/segments/deflection_envelope)."""
     import shutil
     paths = []
     for mode in ("governing", "governing-full"):        # the same path on the pages
@@ -146,14 +148,14 @@ def test_the_report_prints_the_same_numbers(files, tmp_path):
     mine = {k: [t.replace(str(paths[0].parent), "DIR") for t in v] for k, v in mine.items()}
     full = {k: [t.replace(str(paths[1].parent), "DIR").replace("histories = governing-full", "histories = governing")
                 for t in v] for k, v in full.items()}       # the study's parameters name the choice
-    assert set(full) - set(mine) == {"deflection_envelope_all_runs"} and set(mine) <= set(full)
-    for kind in ("title", "inputs", "checks", "signoff", "midspan_deflection", "moment_envelope"):
+    assert set(full) == set(mine)
+    for kind in ("title", "inputs", "checks", "signoff", "midspan_deflection", "moment_envelope",
+                 "deflection_envelope_all_runs", "acceleration_envelope_all_runs"):
         assert kind in mine
-    # the title page: the same, but for the file's folder and creation time, the contents' page
-    # numbers and the one figure fewer
-    title, contents = ([t for t in pages["title"] if not t.isdigit() and str(tmp_path)[:12] not in t
-                        and "Exudyn" not in t] for pages in (mine, full))
-    assert set(title) <= set(contents) and len(contents) == len(title) + 1
+    # the title page: the same, but for the file's folder and creation time
+    title, contents = ([t for t in pages["title"] if str(tmp_path)[:12] not in t and "Exudyn" not in t]
+                       for pages in (mine, full))
+    assert title == contents
     for kind in set(mine) - {"title"}:
         assert mine[kind] == full[kind], kind
 

@@ -174,6 +174,9 @@ class Span(Component):
             path = f"bridge/segments/{_SEGMENT[v]}"
             ds[path] = series(path, np.stack([hist(sn) for sn in sensors], axis=1))
         ds["bridge/segments/x"] = series("bridge/segments/x", self.geometry.x_ref.copy())
+        w = ds["bridge/segments/displacement"].data[:, :, 2]
+        ds["bridge/segments/deflection_envelope"] = series("bridge/segments/deflection_envelope", np.stack(
+            [w.min(axis=0), w.max(axis=0)], axis=1) if w.shape[0] else np.full((w.shape[1], 2), np.nan))
         x, seg = deck_points(self.geometry)
         step = self.case.config["solver"]["time_step"]
         dt = float(t[1] - t[0]) if t.size > 1 else step

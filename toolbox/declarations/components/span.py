@@ -22,6 +22,9 @@ declare("Span", "bridge/segments/angular_velocity", "rad s-1", ("time", "segment
 declare("Span", "bridge/segments/angular_acceleration", "rad s-2", ("time", "segment", "component"),
         "angular acceleration of the segments, global x,y,z")
 declare("Span", "bridge/segments/x", "m", ("segment",), "x of the segment reference points")
+declare("Span", "bridge/segments/deflection_envelope", "m", ("segment", "extreme"),
+        "smallest (down) and largest (up) vertical displacement z of every segment reference point over the run "
+        "(of bridge/segments/displacement; kept when a study leaves the history out)")
 declare("Bearings", "bridge/supports/force", "N", ("time", "bearing", "component"),
         "bearing force on the span, global x,y,z, train-induced (dead-load reaction subtracted); attr names")
 declare("Bearings", "bridge/supports/friction_force", "N", ("time", "sliding_bearing"),

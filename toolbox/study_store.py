@@ -83,6 +83,7 @@ class StudyStore:
         input files is refused)."""
         self.histories, self.governing_metric = check_histories(histories), governing_metric
         self._cache: dict = {}      # run name -> (summary row, histories kept), read once per file
+        self._stored_levels: dict = {}  # run name -> what its file keeps (history_selection), read once per file
         self._held: dict = {}       # governing runs of this session whose histories are written at finish
         self._last_index = -np.inf  # time.monotonic() of the last index rewrite
         self.path = Path(path)
@@ -215,6 +216,7 @@ class StudyStore:
                     src.copy(src["runs"][name][key], run)
         os.replace(partial, path)
         self._cache[name] = (self._cache[name][0], False)
+        self._stored_levels.pop(name, None)
 
     # --- writing -----------------------------------------------------------------
     def add(self, result) -> None:
@@ -248,22 +250,27 @@ class StudyStore:
 
     def _write_run(self, path: Path, result, histories: bool) -> None:
         """Write run file ``path`` of ``result``: with ``histories`` (and a governing study) the
-        ones its level keeps (history_selection), else its summary only."""
+        ones its level keeps (history_selection; then the runs stored with more than theirs now
+        are rewritten, ``_select_histories``), else its summary only."""
         from dataclasses import replace
         study = {"study": self.study, "label": self.labels.get(result.name, "")}
         run_attrs: dict = {}
-        if histories and self.histories != "all" and result.ok:
+        chosen = histories and self.histories != "all" and result.ok
+        if chosen:
             rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
             level = self._level(result.name, rows)
             histories = level != selection.NONE
             result, run_attrs = selection.select(result, level) if histories else (result, {})
         self._cache.pop(result.name, None)
+        self._stored_levels.pop(result.name, None)
         try:
             write_results(path, [result], result.config_toml, study, histories=histories, run_attrs=run_attrs)
         except (KeyError, ValueError, TypeError) as exc:
             path.unlink(missing_ok=True)
             failed = replace(result, status="failed", message=f"results not written: {exc}", datasets={}, summary={})
             write_results(path, [failed], result.config_toml, study)
+        if chosen and histories:
+            self._select_histories()
 
     def add_histories(self, result) -> None:
         """Write a governing run again with its time histories (a rerun of a run whose held
@@ -304,9 +311,10 @@ class StudyStore:
             want = self._level(name, rows)
             if want == selection.NONE:
                 continue            # the strip's
-            with h5py.File(path, "r") as src:
-                have = selection.stored_level(src["runs"][name])
-            if selection.RANK[have] <= selection.RANK[want]:
+            if name not in self._stored_levels:
+                with h5py.File(path, "r") as src:
+                    self._stored_levels[name] = selection.stored_level(src["runs"][name])
+            if selection.RANK[self._stored_levels[name]] <= selection.RANK[want]:
                 continue
             partial = path.with_name(path.name + ".partial")
             with h5py.File(path, "r") as src, h5py.File(partial, "w") as dst:
@@ -322,6 +330,7 @@ class StudyStore:
                 selection.copy_selected(src["runs"][name], run, want)
                 reattach_dimensions(run)
             os.replace(partial, path)
+            self._stored_levels[name] = want
 
     def finish(self, post=None, complete: bool = True) -> Path:
         """All runs done (or the study stopped): one self-contained file if every run is there

@@ -202,6 +202,23 @@ def test_a_run_stored_with_more_than_its_level_is_rewritten(tmp_path):
         assert r0["bridge/midspan/displacement"].dims[0][0].name == "/runs/r0/time"    # its time scale, re-attached
 
 
+def test_the_report_run_displaced_keeps_a_governing_run_s_histories_at_once(tmp_path):
+    """A run written as the report's run and displaced by a larger one of another label (still
+    the largest of its own) is rewritten to GOVERNING_HISTORIES as soon as the larger one is
+    written with its histories, not only when the study ends."""
+    labels = {"r0": "a", "r1": "b"}
+    store = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, ["r0", "r1"], labels, histories="governing")
+    store.runs_dir.mkdir()
+
+    def level(name):
+        with h5py.File(store.runs_dir / f"{name}.h5", "r") as f:
+            return hs.stored_level(f["runs"][name])
+    store.add_histories(_run("r0", 1.0))
+    assert level("r0") == hs.REPORT
+    store.add_histories(_run("r1", 2.0))
+    assert (level("r0"), level("r1")) == (hs.GOVERNING, hs.REPORT)
+
+
 def test_levels():
     """tier and report_run: the report's run is the first ok run with the largest finite metric."""
     rows = {"a": {"status": "ok", "m": 1.0}, "b": {"status": "failed", "m": 9.0}, "c": {"status": "ok", "m": 3.0},

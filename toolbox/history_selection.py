@@ -108,7 +108,10 @@ def run_attributes(level: str, left_out: list) -> dict:
 
 def stored_level(run_group) -> str:
     """The level a stored run was kept at (attribute ``histories_selection``; FULL without one
-    and with a time axis, NONE without either)."""
+    and with a time axis, NONE without either or stored with its summary only)."""
+    from bridgetrain.hdf5io import SUMMARY_ONLY
+    if run_group.attrs.get("histories", "") == SUMMARY_ONLY:
+        return NONE
     level = run_group.attrs.get("histories_selection")
     if level is not None:
         return level.decode() if isinstance(level, bytes) else str(level)

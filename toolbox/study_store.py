@@ -200,8 +200,9 @@ class StudyStore:
             self._cache[name] = (row, kept)
         return self._cache[name]
 
-    def _strip(self, name: str, path: Path) -> None:
-        """Rewrite a run file without its time histories (atomically: .partial, then rename)."""
+    def _strip(self, name: str, path: Path, level: str = selection.NONE) -> None:
+        """Rewrite a run file without its time histories, or with those a run kept at ``level``
+        keeps (history_selection.copy_selected), atomically: .partial, then rename."""
         partial = path.with_name(path.name + ".partial")
         with h5py.File(path, "r") as src, h5py.File(partial, "w") as dst:
             dst.attrs.update(src.attrs)
@@ -210,13 +211,20 @@ class StudyStore:
                     src.copy(src[key], dst)
             run = dst.create_group("runs").create_group(name)
             run.attrs.update(src["runs"][name].attrs)
-            run.attrs["histories"] = SUMMARY_ONLY
             for key in ("config", "inputs"):
                 if key in src["runs"][name]:
                     src.copy(src["runs"][name][key], run)
+            if level == selection.NONE:
+                run.attrs["histories"] = SUMMARY_ONLY
+                for key in ("histories_selection", "histories_left_out"):
+                    if key in run.attrs:
+                        del run.attrs[key]
+            else:
+                selection.copy_selected(src["runs"][name], run, level)
+                reattach_dimensions(run)
         os.replace(partial, path)
-        self._cache[name] = (self._cache[name][0], False)
-        self._stored_levels.pop(name, None)
+        self._cache[name] = (self._cache[name][0], level != selection.NONE)
+        self._stored_levels[name] = level
 
     # --- writing -----------------------------------------------------------------
     def add(self, result) -> None:
@@ -240,13 +248,13 @@ class StudyStore:
         if time.monotonic() - self._last_index >= INDEX_INTERVAL:
             self._write_file(copy=False)
 
-    def _level(self, name: str, rows: dict) -> str:
-        """What run ``name`` keeps of its histories among the finished ``rows`` {name: summary
+    def _levels(self, rows: dict) -> dict:
+        """{run name: what it keeps of its histories} among the finished ``rows`` {name: summary
         row} (history_selection.tier: full, report, governing or none)."""
         rank = {n: k for k, n in enumerate(self.order)}
         ordered = dict(sorted(rows.items(), key=lambda item: rank.get(item[0], len(rank))))
-        return selection.tier(name, self.governing_runs(ordered), selection.report_run(ordered, self.governing_metric),
-                              self.histories)
+        governing, report = self.governing_runs(ordered), selection.report_run(ordered, self.governing_metric)
+        return {name: selection.tier(name, governing, report, self.histories) for name in ordered}
 
     def _write_run(self, path: Path, result, histories: bool) -> None:
         """Write run file ``path`` of ``result``: with ``histories`` (and a governing study) the
@@ -258,7 +266,7 @@ class StudyStore:
         chosen = histories and self.histories != "all" and result.ok
         if chosen:
             rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
-            level = self._level(result.name, rows)
+            level = self._levels(rows)[result.name]
             histories = level != selection.NONE
             result, run_attrs = selection.select(result, level) if histories else (result, {})
         self._cache.pop(result.name, None)
@@ -306,31 +314,16 @@ class StudyStore:
         report's run displaced by a later one, a full file of an earlier version) rewritten to
         that level (history_selection.copy_selected; atomically: .partial, then rename)."""
         files = dict(self._run_files())
-        rows = self._finished_rows()
+        levels = self._levels(self._finished_rows())
         for name, path in files.items():
-            want = self._level(name, rows)
+            want = levels.get(name, selection.NONE)
             if want == selection.NONE:
                 continue            # the strip's
             if name not in self._stored_levels:
                 with h5py.File(path, "r") as src:
                     self._stored_levels[name] = selection.stored_level(src["runs"][name])
-            if selection.RANK[self._stored_levels[name]] <= selection.RANK[want]:
-                continue
-            partial = path.with_name(path.name + ".partial")
-            with h5py.File(path, "r") as src, h5py.File(partial, "w") as dst:
-                dst.attrs.update(src.attrs)
-                for key in ("config", "summary", "inputs"):
-                    if key in src:
-                        src.copy(src[key], dst)
-                run = dst.create_group("runs").create_group(name)
-                run.attrs.update(src["runs"][name].attrs)
-                for key in ("config", "inputs"):
-                    if key in src["runs"][name]:
-                        src.copy(src["runs"][name][key], run)
-                selection.copy_selected(src["runs"][name], run, want)
-                reattach_dimensions(run)
-            os.replace(partial, path)
-            self._stored_levels[name] = want
+            if selection.RANK[self._stored_levels[name]] > selection.RANK[want]:
+                self._strip(name, path, want)
 
     def finish(self, post=None, complete: bool = True) -> Path:
         """All runs done (or the study stopped): one self-contained file if every run is there

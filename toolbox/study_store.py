@@ -39,6 +39,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from bridgetrain import history_selection as selection
 from bridgetrain.errors import ConfigError
 from bridgetrain.hdf5io import (
     FORMAT,
@@ -54,7 +55,7 @@ from bridgetrain.hdf5io import (
 from bridgetrain.inputs import GROUP as INPUTS, write as write_inputs
 
 _STR = h5py.string_dtype()
-HISTORIES = ("all", "governing")    # what a study keeps of its runs' time histories
+HISTORIES = ("all", "governing", "governing-full")    # what a study keeps of its runs' time histories
 INDEX_INTERVAL = 1.0                # s, the least time between two rewrites of the index during a study
 log = logging.getLogger("bridgetrain")
 
@@ -74,13 +75,15 @@ class StudyStore:
                  inputs: dict | None = None):
         """``planned``: {run name: its resolved configuration (TOML)}; a run file left in the run
         folder is reused only when its stored configuration is the planned one. ``histories``:
-        "all" keeps every run's time histories; "governing" those of the governing runs only
-        (``governing_runs``), the others keep their summary, configuration and attributes.
+        "all" keeps every run's time histories; "governing" the chosen ones of the governing runs
+        only (``governing_runs``; which: bridgetrain.history_selection), "governing-full" every
+        one of the governing runs; the others keep their summary, configuration and attributes.
         ``inputs`` {parameter: (path, bytes)}: the base configuration's input files (Case.inputs),
         stored under /inputs and part of the fingerprint (a file resumed with other data in its
         input files is refused)."""
         self.histories, self.governing_metric = check_histories(histories), governing_metric
         self._cache: dict = {}      # run name -> (summary row, histories kept), read once per file
+        self._stored_levels: dict = {}  # run name -> what its file keeps (history_selection), read once per file
         self._last_index = -np.inf  # time.monotonic() of the last index rewrite
         self.path = Path(path)
         self.planned = dict(planned or {})
@@ -196,8 +199,9 @@ class StudyStore:
             self._cache[name] = (row, kept)
         return self._cache[name]
 
-    def _strip(self, name: str, path: Path) -> None:
-        """Rewrite a run file without its time histories (atomically: .partial, then rename)."""
+    def _strip(self, name: str, path: Path, level: str = selection.NONE) -> None:
+        """Rewrite a run file without its time histories, or with those a run kept at ``level``
+        keeps (history_selection.copy_selected), atomically: .partial, then rename."""
         partial = path.with_name(path.name + ".partial")
         with h5py.File(path, "r") as src, h5py.File(partial, "w") as dst:
             dst.attrs.update(src.attrs)
@@ -206,12 +210,20 @@ class StudyStore:
                     src.copy(src[key], dst)
             run = dst.create_group("runs").create_group(name)
             run.attrs.update(src["runs"][name].attrs)
-            run.attrs["histories"] = SUMMARY_ONLY
             for key in ("config", "inputs", "solver"):
                 if key in src["runs"][name]:
                     src.copy(src["runs"][name][key], run)
+            if level == selection.NONE:
+                run.attrs["histories"] = SUMMARY_ONLY
+                for key in ("histories_selection", "histories_left_out"):
+                    if key in run.attrs:
+                        del run.attrs[key]
+            else:
+                selection.copy_selected(src["runs"][name], run, level)
+                reattach_dimensions(run)
         os.replace(partial, path)
-        self._cache[name] = (self._cache[name][0], False)
+        self._cache[name] = (self._cache[name][0], level != selection.NONE)
+        self._stored_levels[name] = level
 
     # --- writing -----------------------------------------------------------------
     def add(self, result) -> None:
@@ -239,16 +251,37 @@ class StudyStore:
         if time.monotonic() - self._last_index >= INDEX_INTERVAL:
             self._write_file(copy=False)
 
+    def _levels(self, rows: dict) -> dict:
+        """{run name: what it keeps of its histories} among the finished ``rows`` {name: summary
+        row} (history_selection.tier: full, report, governing or none)."""
+        rank = {n: k for k, n in enumerate(self.order)}
+        ordered = dict(sorted(rows.items(), key=lambda item: rank.get(item[0], len(rank))))
+        governing, report = self.governing_runs(ordered), selection.report_run(ordered, self.governing_metric)
+        return {name: selection.tier(name, governing, report, self.histories) for name in ordered}
+
     def _write_run(self, path: Path, result, histories: bool) -> None:
+        """Write run file ``path`` of ``result``: with ``histories`` (and a governing study) the
+        ones its level keeps (history_selection; then the runs stored with more than theirs now
+        are rewritten, ``_select_histories``), else its summary only."""
         from dataclasses import replace
         study = {"study": self.study, "label": self.labels.get(result.name, "")}
+        run_attrs: dict = {}
+        chosen = histories and self.histories != "all" and result.ok
+        if chosen:
+            rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
+            level = self._levels(rows)[result.name]
+            histories = level != selection.NONE
+            result, run_attrs = selection.select(result, level) if histories else (result, {})
         self._cache.pop(result.name, None)
+        self._stored_levels.pop(result.name, None)
         try:
-            write_results(path, [result], result.config_toml, study, histories=histories)
+            write_results(path, [result], result.config_toml, study, histories=histories, run_attrs=run_attrs)
         except (KeyError, ValueError, TypeError) as exc:
             path.unlink(missing_ok=True)
             failed = replace(result, status="failed", message=f"results not written: {exc}", datasets={}, summary={})
             write_results(path, [failed], result.config_toml, study)
+        if chosen and histories:
+            self._select_histories()
 
     def add_histories(self, result) -> None:
         """Write a governing run again with its time histories (a rerun of a run whose held
@@ -260,7 +293,7 @@ class StudyStore:
         this version wrote (a governing run is written with them), but a study killed under an
         earlier version (it held them in memory until the end) lost them; the runner runs them
         again (a run reruns exactly from its stored configuration)."""
-        if self.histories != "governing":
+        if self.histories == "all":
             return []
         files = dict(self._run_files())
         governing = self.governing_runs(self._finished_rows())
@@ -269,13 +302,30 @@ class StudyStore:
     def _settle_histories(self) -> None:
         """Governing mode: the runs that no longer govern (full files a kill left between a
         run's write and the strip of those it displaced) rewritten to their summaries."""
-        if self.histories != "governing":
+        if self.histories == "all":
             return
         files = dict(self._run_files())
         governing = self.governing_runs(self._finished_rows())
         for name, p in files.items():
             if name not in governing and self._row(name, p)[1]:
                 self._strip(name, p)
+        self._select_histories()
+
+    def _select_histories(self) -> None:
+        """Governing mode: a run stored with more histories than its level keeps now (the
+        report's run displaced by a later one, a full file of an earlier version) rewritten to
+        that level (history_selection.copy_selected; atomically: .partial, then rename)."""
+        files = dict(self._run_files())
+        levels = self._levels(self._finished_rows())
+        for name, path in files.items():
+            want = levels.get(name, selection.NONE)
+            if want == selection.NONE:
+                continue            # the strip's
+            if name not in self._stored_levels:
+                with h5py.File(path, "r") as src:
+                    self._stored_levels[name] = selection.stored_level(src["runs"][name])
+            if selection.RANK[self._stored_levels[name]] > selection.RANK[want]:
+                self._strip(name, path, want)
 
     def finish(self, post=None, complete: bool = True) -> Path:
         """All runs done (or the study stopped): one self-contained file if every run is there

@@ -56,9 +56,10 @@ a finished value is within the tolerance, attributes tolerance, metrics, realisa
 max_realisations). ``seeds`` holds the seeds of every realisation run (auto: of every round). The
 log says, per variant, where the tolerance is missed (a warning) or that it is met.
 
-The study file keeps the time histories of the governing runs only (``Study.histories``
-"governing", as the HSLM study: an auto study is thousands of crossings; ``--histories all``
-keeps every run's); every run keeps its summary and configuration.
+The study file keeps the chosen time histories of the governing runs only (``Study.histories``
+"governing", as the HSLM study: an auto study is thousands of crossings; which ones:
+bridgetrain.history_selection; ``--histories governing-full`` every one of the governing runs,
+``--histories all`` every run's); every run keeps its summary and configuration.
 """
 from __future__ import annotations
 

@@ -121,13 +121,13 @@ def stored_level(run_group) -> str:
 def copy_selected(src_run, dst_run, level: str) -> None:
     """Copy the datasets of stored run ``src_run`` a run kept at ``level`` writes into group
     ``dst_run`` (float32 where ``single``) and set its attributes; the caller copies the
-    configuration and input files and re-attaches the dimension scales (hdf5io.reattach_dimensions)."""
+    configuration, input files and solver settings and re-attaches the dimension scales (hdf5io.reattach_dimensions)."""
     import h5py
     left: list[str] = []
     items: list = []
     src_run.visititems(lambda name, obj: items.append((name, obj)) if isinstance(obj, h5py.Dataset) else None)
     for name, ds in items:
-        if name == "config" or name.startswith("inputs/"):
+        if name == "config" or name.startswith(("inputs/", "solver/")):   # copied with the run's groups
             continue
         dims = [d.decode() if isinstance(d, bytes) else str(d) for d in ds.attrs.get("dims", [])]
         time_axis = name == "time" or (bool(dims) and dims[0] == "time")
@@ -146,4 +146,7 @@ def copy_selected(src_run, dst_run, level: str) -> None:
         else:
             parent = name.rsplit("/", 1)[0] if "/" in name else ""
             src_run.file.copy(ds, dst_run.require_group(parent) if parent else dst_run, name=name.rsplit("/", 1)[-1])
+    earlier = src_run.attrs.get("histories_left_out", "")     # a run kept at a higher level left these out already
+    earlier = earlier.decode() if isinstance(earlier, bytes) else str(earlier)
+    left += [n for n in earlier.split(", ") if n and n not in left]
     dst_run.attrs.update(run_attributes(level, sorted(left)))

@@ -35,11 +35,12 @@ def files(tmp_path_factory):
 
 
 def _datasets(group) -> dict:
-    """{path: dataset} of a run's outputs (not its configuration, input files or the dimension
-    scales of other axes than time, which the writer makes for the datasets it writes)."""
+    """{path: dataset} of a run's outputs (not its configuration, input files, solver settings
+    (every run keeps them) or the dimension scales of other axes than time, which the writer
+    makes for the datasets it writes)."""
     found: dict = {}
     group.visititems(lambda name, obj: found.__setitem__(name, obj) if isinstance(obj, h5py.Dataset) else None)
-    return {k: v for k, v in found.items() if k != "config" and not k.startswith("inputs/")
+    return {k: v for k, v in found.items() if k != "config" and not k.startswith(("inputs/", "solver/"))
             and (k == "time" or v.attrs.get("CLASS") != b"DIMENSION_SCALE")}
 
 

@@ -51,9 +51,9 @@ def _parser() -> argparse.ArgumentParser:
     flags: dict = {}
     for name in studies.names():   # every study's options generate the flags (registry)
         for option in studies.get(name).options:
-            flags.setdefault(option.flag, (option, [], []))[1].append(name)
-            flags[option.flag][2].append((name, option))
-    for flag, (option, takers, each) in sorted(flags.items()):
+            flags.setdefault(option.flag, []).append((name, option))
+    for flag, each in sorted(flags.items()):
+        option, takers = each[0][1], [study for study, _ in each]
         unit = f" [{option.unit}]" if option.unit else ""
         text = option.help
         if len({o.help for _, o in each}) > 1:   # a flag the studies read differently: each study's own text

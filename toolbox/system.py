@@ -416,13 +416,11 @@ class System:
 
     def set_friction_limit(self, element: CoordinateElement, limit: float) -> None:
         """New friction limit mu N [N] (torque [N m] for a rotational element), at least 0."""
-        self.mbs.SetObjectParameter(element.connector, "dynamicFrictionForce", float(max(limit, 0.0)))
-        position = self._friction.position.get(int(element.connector))
-        if position is not None:
-            self._friction.limit[position] = float(max(limit, 0.0))
+        self.set_friction_limits([element], [limit])
 
     def set_friction_limits(self, elements, limits) -> None:
-        """``set_friction_limit`` for many elements at once (limits [N] or [N m], one each)."""
+        """New friction limits mu N [N] (torques [N m] for rotational elements), at least 0, one
+        per element (CoordinateElement), kept in the friction table for the stops too."""
         set_parameter, table = self.mbs.SetObjectParameter, self._friction
         for element, limit in zip(elements, np.maximum(np.asarray(limits, dtype=float), 0.0).tolist()):
             set_parameter(element.connector, "dynamicFrictionForce", limit)

@@ -232,8 +232,8 @@ class StudyStore:
         be written (an output the file refuses) is recorded as failed, with the reason, and the
         study goes on: no half-written run file stays. With ``histories`` "governing" a run that
         governs so far is written with its histories, any other with its summary (configuration,
-        attributes) only, and the runs it displaced are rewritten to their summaries (each
-        rewrite atomic): nothing is held in memory, a study's memory does not grow with its runs
+        attributes) only, and the runs it displaced are rewritten to their level or their
+        summaries (_settle_histories; each rewrite atomic): nothing is held in memory, a study's memory does not grow with its runs
         (issue 29: the held Results, 170 MB each for R1, took the parent of the default
         resonance study to GBs), and a kill leaves every governing run on disk with its
         histories (a run written full and displaced before the kill is stripped on resume)."""
@@ -242,14 +242,14 @@ class StudyStore:
         if self.histories == "all":
             self._write_run(path, result, True)
         else:
-            rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
-            governing = self.governing_runs(rows)
-            self._write_run(path, result, result.name in governing and result.ok)
-            for name, p in self._run_files():      # the runs this one displaced: their summaries only
-                if name not in governing and self._row(name, p)[1]:
-                    self._strip(name, p)
+            self._write_run(path, result, result.name in self.governing_runs(self._rows_with(result)) and result.ok)
+            self._settle_histories()        # the runs this one displaced: to their level or their summary
         if time.monotonic() - self._last_index >= INDEX_INTERVAL:
             self._write_file(copy=False)
+
+    def _rows_with(self, result) -> dict:
+        """The finished runs' summary rows and ``result``'s, by run name."""
+        return {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
 
     def _levels(self, rows: dict) -> dict:
         """{run name: what it keeps of its histories} among the finished ``rows`` {name: summary
@@ -261,15 +261,13 @@ class StudyStore:
 
     def _write_run(self, path: Path, result, histories: bool) -> None:
         """Write run file ``path`` of ``result``: with ``histories`` (and a governing study) the
-        ones its level keeps (history_selection; then the runs stored with more than theirs now
-        are rewritten, ``_select_histories``), else its summary only."""
+        ones its level keeps (history_selection), else its summary only."""
         from dataclasses import replace
         study = {"study": self.study, "label": self.labels.get(result.name, "")}
         run_attrs: dict = {}
         chosen = histories and self.histories != "all" and result.ok
         if chosen:
-            rows = {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
-            level = self._levels(rows)[result.name]
+            level = self._levels(self._rows_with(result))[result.name]
             histories = level != selection.NONE
             result, run_attrs = selection.select(result, level) if histories else (result, {})
         self._cache.pop(result.name, None)
@@ -280,13 +278,12 @@ class StudyStore:
             path.unlink(missing_ok=True)
             failed = replace(result, status="failed", message=f"results not written: {exc}", datasets={}, summary={})
             write_results(path, [failed], result.config_toml, study)
-        if chosen and histories:
-            self._select_histories()
 
     def add_histories(self, result) -> None:
         """Write a governing run again with its time histories (a rerun of a run whose held
-        Result a kill lost; ``missing_histories``)."""
+        Result a kill lost; ``missing_histories``), then the others to their levels."""
         self._write_run(self.runs_dir / f"{result.name}.h5", result, True)
+        self._settle_histories()
 
     def missing_histories(self) -> list[str]:
         """Governing runs (of every finished run) stored without their histories: none in a file
@@ -300,8 +297,9 @@ class StudyStore:
         return [n for n in self.order if n in governing and not self._row(n, files[n])[1]]
 
     def _settle_histories(self) -> None:
-        """Governing mode: the runs that no longer govern (full files a kill left between a
-        run's write and the strip of those it displaced) rewritten to their summaries."""
+        """Governing mode: the runs that no longer govern rewritten to their summaries, those
+        stored with more histories than their level keeps now to that level (after each run's
+        write, and at the end: full files a kill left between a write and these rewrites)."""
         if self.histories == "all":
             return
         files = dict(self._run_files())

@@ -6,11 +6,16 @@ The study: ``bridgetrain study irregularity`` on the built-in default case (R1) 
 ``solver.end_time`` = ``--end-time`` (default 6 s of the crossing), ``--speeds`` (default
 70:80:10 km/h), ``--realisations`` per speed (default 3) and ``--variants`` (default linear: an
 ERRI-low run with every nonlinear element spends over a minute in its first 0.5 s): 6 runs of
-some 15 s each on one core. First with ``workers=1`` (in this process), then through the
-runner's scheduler path (``scheduler`` = the address of a ``dask.distributed.LocalCluster(
-n_workers=2, threads_per_worker=1, processes=True)`` started here; its start is not timed, the
-workers' first import of bridgetrain is). ``--repeat`` runs both again, alternating, and reports
-each pair's ratio.
+some 35 s each on one core. First with ``workers=1`` (in this process, no cluster running),
+then through the runner's scheduler path (``scheduler`` = the address of a
+``dask.distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True)`` started
+for that pass; its start is not timed, the workers' first import of bridgetrain is).
+``--repeat`` runs both again, alternating, and reports each pair's ratio.
+
+The workers run as docs/studies.md's cluster recipe starts them: dask's statistical profiler
+off (``distributed.worker.profile.enabled`` False; it samples the running thread's stack every
+10 ms). ``--worker-profile`` leaves it on (dask's default) to measure what it costs: an idle
+2-worker LocalCluster used 0.15 cores of this 2-core machine with it, 0.09 without.
 
 Identical: bridgetrain.hdf5io.file_differences — every dataset of the two files (/summary,
 /study, every run's histories, configuration and inputs) equal with numpy (array_equal), and
@@ -68,20 +73,25 @@ def main(argv=None) -> None:
     p.add_argument("--realisations", type=int, default=3)
     p.add_argument("--variants", default="linear")
     p.add_argument("--repeat", type=int, default=1)
+    p.add_argument("--worker-profile", action="store_true", help="keep dask's worker profiler on (its default)")
     a = p.parse_args(argv)
+    import dask
     from dask.distributed import LocalCluster
 
     case = bt.Case.from_toml(None, {"solver.end_time": a.end_time})
     options = {"speeds": a.speeds, "realisations": a.realisations, "variants": a.variants.split(",")}
-    with tempfile.TemporaryDirectory() as tmp, \
-            LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        print(f"irregularity study, {a.speeds} km/h, {a.realisations} realisations, {a.variants}, end_time "
-              f"{a.end_time} s; dask LocalCluster 2 workers x 1 thread at {cluster.scheduler_address}")
+    worker_config = {} if a.worker_profile else {"distributed.worker.profile.enabled": False}
+    print(f"irregularity study, {a.speeds} km/h, {a.realisations} realisations, {a.variants}, end_time "
+          f"{a.end_time} s; dask LocalCluster 2 workers x 1 thread, profiler "
+          f"{'on' if a.worker_profile else 'off'}")
+    with tempfile.TemporaryDirectory() as tmp:
         for k in range(a.repeat):
             one, two = Path(tmp) / f"single{k}.h5", Path(tmp) / f"dask{k}.h5"
             load = os.getloadavg()[0]
             t1, c1 = study(case, one, options, workers=1)
-            t2, c2 = study(case, two, options, scheduler=cluster.scheduler_address)
+            with dask.config.set(worker_config), \
+                    LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+                t2, c2 = study(case, two, options, scheduler=cluster.scheduler_address)
             inside = []
             for path in (one, two):
                 with h5py.File(path, "r") as f:

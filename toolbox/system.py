@@ -38,6 +38,14 @@ FRICTION_STOPS = True
 # the end-of-step force that ends a stop's step as an exact event would, at most this many
 # times the friction limit (the excess over the limit is the integrator's, see _friction_stops)
 STOP_FORCE_BOUND = 4.0
+# a wheel re-targeted to the next segment has the Newton Jacobian renewed within this many
+# steps (System.finish_step): the modified Newton otherwise keeps the one that couples the wheel
+# to the segment it left. Measured (issue 29, the first 3 s of R1, one core, best of 2): Newton
+# iterations per step / Jacobians / solve time, linear: never renewed 2.96 / 1 / 5.98 s, at
+# every re-targeting 1.70 / 265 / 7.29 s, within 25 steps 1.81 / 68 / 4.65 s, within 50 steps
+# 1.84 / 35 / 4.87 s; every nonlinear element: 4.28 / 1 / 19.3 s, 2.27 / 265 / 19.6 s,
+# 2.48 / 68 / 15.8 s, 2.60 / 36 / 14.4 s
+RETARGET_JACOBIAN_INTERVAL = 25
 
 
 class _Variables(dict):
@@ -159,6 +167,8 @@ class System:
         self._container = exu.SystemContainer()
         self.mbs = self._container.AddSystem()
         self._retargeted = False
+        self._jacobian_due = False      # a marker changed body since the last Jacobian renewal
+        self._steps_since_jacobian = 0  # steps finished since then (finish_step)
         self._interrupted = False
         self._indices: dict = {}        # cached coordinate indices of contacts and constraints (after assemble)
         self.messages: list[str] = []   # what Exudyn printed while solving (kept, never shown)
@@ -475,12 +485,23 @@ class System:
 
     def finish_step(self) -> bool:
         """After a step's writes: rebuild the local-to-global lists if a marker changed body
-        (mandatory in Exudyn: results are silently wrong otherwise). True when it did."""
-        if not self._retargeted:
-            return False
-        self.mbs.AssembleLTGLists()
-        self._retargeted = False
-        return True
+        (mandatory in Exudyn: results are silently wrong otherwise); True when it did. A
+        change of body also has the Newton Jacobian renewed, at the latest
+        RETARGET_JACOBIAN_INTERVAL steps after the last renewal: the modified Newton keeps its
+        Jacobian while it converges, and the kept one couples the re-targeted wheel to the
+        segment it left (more iterations every step). The summaries move within the Newton
+        tolerance (tests/verification/test_newton_convergence.py)."""
+        self._steps_since_jacobian += 1
+        rebuilt = self._retargeted
+        if rebuilt:
+            self.mbs.AssembleLTGLists()
+            self._retargeted = False
+            self._jacobian_due = True
+        if self._jacobian_due and self._steps_since_jacobian >= RETARGET_JACOBIAN_INTERVAL:
+            self.request_jacobian()
+            self._jacobian_due = False
+            self._steps_since_jacobian = 0
+        return rebuilt
 
     # --- reading the state -----------------------------------------------------------
     def time(self) -> float:

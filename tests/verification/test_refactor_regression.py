@@ -25,6 +25,17 @@ two cases with sliding friction again with ``--add``, deliberately, when a frict
 moved less than 1e-3 N from the written one was no longer written (issue 29,
 toolbox/components/friction_limits.py WRITE_TOLERANCE): every metric within 3.2e-9 (R1-nonlinear
 max deck acceleration +2.0e-9, braking-3-nonlinear EN deck acceleration at midspan +3.2e-9).
+Regenerated again, deliberately, when the Newton Jacobian was renewed within 25 steps of a
+wheel's re-targeting to the next segment (issue 29, toolbox/system.py System.finish_step): a
+different Jacobian converges to a different iterate within the Newton tolerance. The cases with
+wheels on the segment span moved by at most 3.9e-4 (R1-linear's hogging moment, 54 kN m); this
+leaves out the values at round-off on a smooth track (Y/Q ~1e-11, the deck twist ~1e-9 rad).
+Their EN deck accelerations moved by at most 1.2e-4. The moving-force, HSLM and modal cases
+were unchanged. Against a solve to 1e-8, freight-1-linear's EN deck acceleration is now 2.4e-5
+from it (8.2e-5 before) and its raw deck acceleration 1.4e-5 (2.5e-4 before); see
+test_newton_convergence.py. moving-forces-modal depends on OpenBLAS's thread count at 3.6e-9
+(its modes; with one thread, e.g. under taskset, this test fails): store it with the
+machine's default threads, as here.
 """
 from __future__ import annotations
 

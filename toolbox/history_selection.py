@@ -92,7 +92,7 @@ def select(result, level: str):
             datasets[path] = replace(s, data=np.asarray(s.data, dtype=np.float32), attrs={**s.attrs, "stored_as": STORED_AS})
         else:
             datasets[path] = s
-    return replace(result, datasets=datasets), run_attributes(level, left)
+    return replace(result, datasets=datasets), run_attributes(level, sorted(left))
 
 
 def run_attributes(level: str, left_out: list) -> dict:
@@ -104,6 +104,12 @@ def run_attributes(level: str, left_out: list) -> dict:
                          f"histories_left_out; bridgetrain run --from FILE RUN reproduces the run in full "
                          f"(study --histories governing-full or all keeps them)",
             "histories_selection": level, "histories_left_out": ", ".join(left_out)}
+
+
+def _copy(src_run, dst_run, name: str, ds) -> None:
+    """Copy dataset ``ds`` of ``src_run`` to the same path ``name`` in ``dst_run``."""
+    parent = name.rsplit("/", 1)[0] if "/" in name else ""
+    src_run.file.copy(ds, dst_run.require_group(parent) if parent else dst_run, name=name.rsplit("/", 1)[-1])
 
 
 def stored_level(run_group) -> str:
@@ -121,19 +127,29 @@ def stored_level(run_group) -> str:
 def copy_selected(src_run, dst_run, level: str) -> None:
     """Copy the datasets of stored run ``src_run`` a run kept at ``level`` writes into group
     ``dst_run`` (float32 where ``single``) and set its attributes; the caller copies the
-    configuration, input files and solver settings and re-attaches the dimension scales (hdf5io.reattach_dimensions)."""
+    configuration, input files and solver settings and re-attaches the dimension scales (hdf5io.reattach_dimensions).
+    The scales of other axes than time are copied for the datasets kept only, as the writer
+    makes them for the datasets it writes: the run is then stored as if written at ``level``
+    at once (a study's file does not depend on the order its runs finished in)."""
     import h5py
     left: list[str] = []
     items: list = []
+    scales: dict = {}
+    used: set[str] = set()
     src_run.visititems(lambda name, obj: items.append((name, obj)) if isinstance(obj, h5py.Dataset) else None)
     for name, ds in items:
         if name == "config" or name.startswith(("inputs/", "solver/")):   # copied with the run's groups
+            continue
+        if name != "time" and ds.attrs.get("CLASS") == b"DIMENSION_SCALE":
+            scales[name] = ds
             continue
         dims = [d.decode() if isinstance(d, bytes) else str(d) for d in ds.attrs.get("dims", [])]
         time_axis = name == "time" or (bool(dims) and dims[0] == "time")
         if not keeps(name, time_axis, level):
             left.append(name)
             continue
+        parent = name.rsplit("/", 1)[0] if "/" in name else ""
+        used.update(f"{parent}/{dim}" if parent else dim for dim in dims if dim != "time")
         unit = ds.attrs.get("units", "")
         unit = unit.decode() if isinstance(unit, bytes) else str(unit)
         if single(name, unit, time_axis, level) and ds.dtype == np.float64:
@@ -144,8 +160,9 @@ def copy_selected(src_run, dst_run, level: str) -> None:
                     out.attrs[key] = value
             out.attrs["stored_as"] = STORED_AS
         else:
-            parent = name.rsplit("/", 1)[0] if "/" in name else ""
-            src_run.file.copy(ds, dst_run.require_group(parent) if parent else dst_run, name=name.rsplit("/", 1)[-1])
+            _copy(src_run, dst_run, name, ds)
+    for name in sorted(used & set(scales)):
+        _copy(src_run, dst_run, name, scales[name])
     earlier = src_run.attrs.get("histories_left_out", "")     # a run kept at a higher level left these out already
     earlier = earlier.decode() if isinstance(earlier, bytes) else str(earlier)
     left += [n for n in earlier.split(", ") if n and n not in left]

@@ -233,3 +233,31 @@ def test_levels():
     assert not hs.single("bridge/links/force", "N", True, hs.REPORT)
     assert not hs.single("train/speed", "m s-1", True, hs.GOVERNING)
     assert not hs.single("bridge/midspan/displacement", "m", True, hs.FULL)
+
+
+def test_the_study_file_does_not_depend_on_the_order_runs_finish_in(tmp_path):
+    """The same three runs stored in two orders (as a process pool or a dask cluster may finish
+    them) give the same study file (hdf5io.file_differences: every dataset and attribute but
+    the timing ones). In the first order r0 is written as the report's run, then rewritten to a
+    governing run's level when r2 displaces it (copy_selected); in the second it is written at
+    that level at once. The rewrite kept the scales of the axes of the datasets it left out
+    (bridge/segments/component of the segment velocities), and the two listed
+    histories_left_out in different orders, before the copy took only the scales its datasets
+    use and both sorted the list."""
+    from bridgetrain.hdf5io import TIMING_ATTRIBUTES, file_differences
+
+    labels = {"r0": "a", "r1": "a", "r2": "b"}
+    sizes = {"r0": 2.0, "r1": 1.0, "r2": 3.0}
+    paths = []
+    for k, order in enumerate((["r0", "r1", "r2"], ["r2", "r1", "r0"])):
+        path = tmp_path / f"s{k}.h5"
+        store = StudyStore(path, "t", {}, CASE.toml, ["r0", "r1", "r2"], labels, histories="governing")
+        for name in order:
+            store.add(_run(name, sizes[name]))
+        store.finish()
+        paths.append(path)
+    datasets, attributes = file_differences(*paths)
+    assert datasets == [] and attributes <= TIMING_ATTRIBUTES, (datasets, attributes)
+    with open_results(paths[0]) as f:
+        assert hs.stored_level(f["runs/r0"]) == hs.GOVERNING and hs.stored_level(f["runs/r2"]) == hs.REPORT
+        assert "bridge/segments/velocity" not in f["runs/r0"]

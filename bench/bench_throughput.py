@@ -22,13 +22,15 @@ Identical: bridgetrain.hdf5io.file_differences — every dataset of the two file
 every attribute equal except TIMING_ATTRIBUTES (the files' creation time, each run's wall time,
 solve time and finish time); the bench lists the attributes that differ.
 
-Run:  python bench/bench_throughput.py [--end-time S] [--speeds A:B:S] [--realisations N] [--repeat N]
 Needs the optional extra dask (pip install 'bridgetrain[dask]').
 """
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -53,6 +55,32 @@ def cpu_seconds() -> float:
         except psutil.Error:
             pass
     return total
+
+
+RUN = """
+import json, sys, time
+import bridgetrain as bt
+case = bt.Case.from_toml(None, json.loads(sys.argv[1])).with_changes(json.loads(sys.argv[2]))
+t0 = time.process_time()
+bt.run(case)
+print(time.process_time() - t0)
+"""
+
+
+def ceiling(end_time: float, changes: dict) -> tuple[float, float, float]:
+    """(CPU time [s] of one run alone, the mean of two at once, the machine's scaling ceiling)."""
+    cmd = [sys.executable, "-c", RUN, json.dumps({"solver.end_time": end_time}), json.dumps(changes)]
+
+    def start():
+        return subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True, cwd=tempfile.gettempdir())
+
+    def seconds(proc) -> float:
+        out, _ = proc.communicate()
+        return float(out.strip().splitlines()[-1])
+    alone = seconds(start())
+    pair = [start(), start()]
+    together = sum(seconds(p) for p in pair) / 2.0
+    return alone, together, 2.0 * alone / together
 
 
 def study(case, path: Path, options: dict, workers: int | None = None, scheduler: str | None = None):
@@ -84,6 +112,11 @@ def main(argv=None) -> None:
     print(f"irregularity study, {a.speeds} km/h, {a.realisations} realisations, {a.variants}, end_time "
           f"{a.end_time} s; dask LocalCluster 2 workers x 1 thread, profiler "
           f"{'on' if a.worker_profile else 'off'}")
+    study_def = studies.get("irregularity")
+    _, specs = study_def.plan(case, studies.python_options(study_def, options))
+    alone, together, top = ceiling(a.end_time, dict(specs[0].changes))
+    print(f"  the machine: run {specs[0].name} alone {alone:.1f} s CPU, beside another {together:.1f} s: "
+          f"two processes at once scale {top:.2f}x at most")
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(a.repeat):
             one, two = Path(tmp) / f"single{k}.h5", Path(tmp) / f"dask{k}.h5"
@@ -100,6 +133,7 @@ def main(argv=None) -> None:
             datasets, attributes = file_differences(one, two)
             same = not datasets and attributes <= TIMING_ATTRIBUTES
             print(f"  {runs} runs: single process {t1:.1f} s, dask 2 workers {t2:.1f} s, scaling {t1 / t2:.2f}x "
+                  f"({t1 / t2 / top:.0%} of the machine's {top:.2f}x) "
                   f"(the runs' own wall times add up to {inside[0]:.1f} s and {inside[1]:.1f} s; CPU time of this "
                   f"process and its workers {c1:.1f} s and {c2:.1f} s, {c1 / t1:.2f} and {c2 / t2:.2f} cores on average; "
                   f"load average {load:.1f} before, {os.getloadavg()[0]:.1f} after: other work on the machine takes "

@@ -6,7 +6,7 @@ The study: ``bridgetrain study irregularity`` on the built-in default case (R1) 
 ``solver.end_time`` = ``--end-time`` (default 6 s of the crossing), ``--speeds`` (default
 70:80:10 km/h), ``--realisations`` per speed (default 3) and ``--variants`` (default linear: an
 ERRI-low run with every nonlinear element spends over a minute in its first 0.5 s): 6 runs of
-some 35 s each on one core. First with ``workers=1`` (in this process, no cluster running),
+some 25 s each on one core. First with ``workers=1`` (in this process, no cluster running),
 then through the runner's scheduler path (``scheduler`` = the address of a
 ``dask.distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True)`` started
 for that pass; its start is not timed, the workers' first import of bridgetrain is).

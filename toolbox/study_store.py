@@ -248,14 +248,21 @@ class StudyStore:
             self._write_file(copy=False)
 
     def _rows_with(self, result) -> dict:
-        """The finished runs' summary rows and ``result``'s, by run name."""
-        return {**self._finished_rows(), result.name: {"run": result.name, "status": result.status, **result.summary}}
+        """The finished runs' summary rows and ``result``'s, by run name, in run order (as
+        ``_finished_rows``: a tie for a governing metric goes to the run planned first, however
+        the runs finished)."""
+        return self._in_order({**self._finished_rows(),
+                               result.name: {"run": result.name, "status": result.status, **result.summary}})
+
+    def _in_order(self, rows: dict) -> dict:
+        """``rows`` {run name: row} in run order (names not planned last)."""
+        rank = {n: k for k, n in enumerate(self.order)}
+        return dict(sorted(rows.items(), key=lambda item: rank.get(item[0], len(rank))))
 
     def _levels(self, rows: dict) -> dict:
         """{run name: what it keeps of its histories} among the finished ``rows`` {name: summary
         row} (history_selection.tier: full, report, governing or none)."""
-        rank = {n: k for k, n in enumerate(self.order)}
-        ordered = dict(sorted(rows.items(), key=lambda item: rank.get(item[0], len(rank))))
+        ordered = self._in_order(rows)
         governing, report = self.governing_runs(ordered), selection.report_run(ordered, self.governing_metric)
         return {name: selection.tier(name, governing, report, self.histories) for name in ordered}
 

@@ -261,3 +261,18 @@ def test_the_study_file_does_not_depend_on_the_order_runs_finish_in(tmp_path):
     with open_results(paths[0]) as f:
         assert hs.stored_level(f["runs/r0"]) == hs.GOVERNING and hs.stored_level(f["runs/r2"]) == hs.REPORT
         assert "bridge/segments/velocity" not in f["runs/r0"]
+
+
+def test_a_tie_goes_to_the_run_planned_first_whichever_finished_first(tmp_path):
+    """Two runs of one label with the same metrics: the one planned first governs (the levels'
+    run order). When it finishes second it is written with its histories at once and the other
+    stripped. Before, the newly finished run was ranked after the finished ones when deciding to
+    write its histories, lost the tie, was written with its summary only, and came back from
+    missing_histories to be run again."""
+    labels = {"r0": "a", "r1": "a"}
+    store = StudyStore(tmp_path / "s.h5", "t", {}, CASE.toml, ["r0", "r1"], labels, histories="governing")
+    for name in ("r1", "r0"):
+        store.add(_run(name, 1.0))
+    assert store.missing_histories() == []
+    with h5py.File(store.runs_dir / "r0.h5", "r") as f0, h5py.File(store.runs_dir / "r1.h5", "r") as f1:
+        assert hs.stored_level(f0["runs/r0"]) == hs.REPORT and hs.stored_level(f1["runs/r1"]) == hs.NONE
